@@ -6,7 +6,7 @@
 //! It runs with the cases it names: a run restricted by `--only` benchmarks the named cases it
 //! selects and skips the others.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::optimize::FnObjective;
@@ -19,7 +19,7 @@ use super::cases::DesignSpace;
 use super::engine::Engine;
 
 /// The benchmark of one case's objective (results.json's `benchmark.<case>`).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct CaseBenchmark {
     pub case: String,
     pub objective: String,
@@ -27,63 +27,59 @@ pub struct CaseBenchmark {
     pub comparison: Comparison,
 }
 
-/// Runs `settings` on the cases among `selected`.
-pub fn run(
+/// Runs `settings` on case `name` (one of its cases).
+pub fn run_case(
     engine: &Engine,
     settings: &Benchmark,
-    selected: &[String],
+    name: &str,
     progress: &Progress,
-) -> Result<Vec<CaseBenchmark>> {
+) -> Result<CaseBenchmark> {
     let study = engine.study;
     let seeds: Vec<u64> = (0..settings.seeds as u64)
         .map(|k| study.seed.wrapping_add(k))
         .collect();
-    let mut out = Vec::new();
-    for name in settings.cases.iter().filter(|c| selected.contains(c)) {
-        let case = study.case(name).expect("validated case");
-        let CaseProfile::Optimize {
-            objective,
-            tip_only,
-            ..
-        } = &case.profile
-        else {
-            unreachable!("validation admits optimized cases only");
-        };
-        let objective = &study.objectives[objective];
-        let space = DesignSpace::new(study, *tip_only);
-        let bounds = space.bounds().map_err(|e| stage(name, e))?;
-        let f = FnObjective {
-            dim: space.dim(),
-            f: |x: &[f64]| engine.objective(objective, &space.relief(x)),
-        };
-        let contestants: Vec<Contestant> = settings
-            .optimizers
-            .iter()
-            .map(|o| Contestant {
-                name: o,
-                method: &study.optimizers[o],
-            })
-            .collect();
-        let runs = contestants.len() * settings.budgets.len() * seeds.len();
-        let bar = progress.stage(format!("benchmark {name}"), runs as u64);
-        let comparison = compare(
-            &f,
-            &bounds,
-            &contestants,
-            &settings.budgets,
-            &seeds,
-            name_word(name),
-            &|| bar.inc(1),
-        )
-        .map_err(|e| stage(name, e))?;
-        bar.finish();
-        out.push(CaseBenchmark {
-            case: name.clone(),
-            objective: objective.name.clone(),
-            comparison,
-        });
-    }
-    Ok(out)
+    let case = study.case(name).expect("validated case");
+    let CaseProfile::Optimize {
+        objective,
+        tip_only,
+        ..
+    } = &case.profile
+    else {
+        unreachable!("validation admits optimized cases only");
+    };
+    let objective = &study.objectives[objective];
+    let space = DesignSpace::new(study, *tip_only);
+    let bounds = space.bounds().map_err(|e| stage(name, e))?;
+    let f = FnObjective {
+        dim: space.dim(),
+        f: |x: &[f64]| engine.objective(objective, &space.relief(x)),
+    };
+    let contestants: Vec<Contestant> = settings
+        .optimizers
+        .iter()
+        .map(|o| Contestant {
+            name: o,
+            method: &study.optimizers[o],
+        })
+        .collect();
+    let runs = contestants.len() * settings.budgets.len() * seeds.len();
+    let bar = progress.stage(format!("benchmark {name}"), runs as u64);
+    let comparison = compare(
+        &f,
+        &bounds,
+        &contestants,
+        &settings.budgets,
+        &seeds,
+        name_word(name),
+        &|| bar.inc(1),
+    )
+    .map_err(|e| stage(name, e))?;
+    bar.finish();
+    Ok(CaseBenchmark {
+        case: name.to_string(),
+        objective: objective.name.clone(),
+        comparison,
+    })
 }
 
 fn stage(case: &str, e: impl std::fmt::Display) -> Error {

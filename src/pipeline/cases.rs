@@ -140,12 +140,18 @@ pub fn run(
         }
         done.extend(run);
     }
-    let benchmark = match &study.benchmark {
-        Some(settings) if role.computes_benchmark() => {
-            super::benchmark::run(&engine, settings, selected, progress)?
+    let mut benchmark = Vec::new();
+    if let Some(settings) = &study.benchmark {
+        for name in settings.cases.iter().filter(|c| selected.contains(c)) {
+            if role.computes(&Unit::Benchmark(name.clone())) {
+                benchmark.push(super::benchmark::run_case(
+                    &engine, settings, name, progress,
+                )?);
+            } else {
+                benchmark.extend(role.take_benchmark(name));
+            }
         }
-        _ => Vec::new(),
-    };
+    }
     Ok(RunData {
         study: study.name.clone(),
         title: study.title.clone(),

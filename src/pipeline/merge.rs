@@ -243,6 +243,7 @@ pub fn merge(parts: &[PathBuf], options: &MergeOptions) -> Result<RunOutcome> {
     for (part, units) in parts.iter().zip(&expected) {
         let payload = read_payload(part, &UnitList::new(units))?;
         all.cases.extend(payload.cases);
+        all.benchmarks.extend(payload.benchmarks);
         for (case, samples) in payload.samples {
             all.samples.entry(case).or_default().extend(samples);
         }

@@ -257,8 +257,13 @@ pub fn benchmark_only(
         message: e,
     })?;
     let started = Instant::now();
-    let benchmarks =
-        pool.install(|| benchmark::run(&engine, &settings, &settings.cases, &progress))?;
+    let benchmarks = pool.install(|| {
+        settings
+            .cases
+            .iter()
+            .map(|name| benchmark::run_case(&engine, &settings, name, &progress))
+            .collect::<Result<Vec<_>>>()
+    })?;
     let seconds = started.elapsed().as_secs_f64();
     let doc = document::benchmark::document(&study, &benchmarks);
     let mut markdown = String::new();

@@ -7,7 +7,10 @@
 //!   the runner computes there (STE, reference-model STE, sweeps): all of the case but its
 //!   Monte-Carlo;
 //! - one unit per Monte-Carlo sample, [`Unit::Sample`]: the perturbed contact analysis and sweep
-//!   of that sample.
+//!   of that sample;
+//! - one unit per case of the study's optimizer benchmark, [`Unit::Benchmark`]: every optimizer
+//!   at every budget from every seed on that case's objective (its runs repeat the case's own
+//!   optimization, not its results, so it needs nothing from the case's unit).
 //!
 //! An optimization stays one unit: each generation needs every evaluation of the one before (the
 //! tolerance samples of a robust objective inside it included). A case or a Monte-Carlo added
@@ -50,6 +53,7 @@ use crate::study::{CaseProfile, ObjectiveKind, Study};
 use crate::tolerance::SampleOutcome;
 
 use super::cases::{self, CaseRun};
+use super::benchmark::CaseBenchmark;
 use super::{RunOptions, Setup};
 
 /// Format name in `shard.json`.
@@ -96,6 +100,8 @@ pub enum Unit {
     Case(String),
     /// Sample `.1` of case `.0`'s Monte-Carlo.
     Sample(String, usize),
+    /// The optimizer benchmark on case `.0`'s objective.
+    Benchmark(String),
 }
 
 impl fmt::Display for Unit {
@@ -103,11 +109,13 @@ impl fmt::Display for Unit {
         match self {
             Unit::Case(c) => write!(f, "case {c}"),
             Unit::Sample(c, s) => write!(f, "Monte-Carlo sample {s} of case {c}"),
+            Unit::Benchmark(c) => write!(f, "optimizer benchmark of case {c}"),
         }
     }
 }
 
-/// The units of the `selected` cases (in execution order): each case, then its samples.
+/// The units of the `selected` cases (in execution order): each case, then its samples; then
+/// the benchmark of each selected case the study benchmarks.
 pub fn plan(study: &Study, selected: &[String]) -> Vec<Unit> {
     let mut units = Vec::new();
     for case in study.cases.iter().filter(|c| selected.contains(&c.name)) {
@@ -116,6 +124,14 @@ pub fn plan(study: &Study, selected: &[String]) -> Vec<Unit> {
             let samples = study.tolerance.map_or(0, |t| t.samples);
             units.extend((0..samples).map(|s| Unit::Sample(case.name.clone(), s)));
         }
+    }
+    if let Some(b) = &study.benchmark {
+        units.extend(
+            b.cases
+                .iter()
+                .filter(|c| selected.contains(c))
+                .map(|c| Unit::Benchmark(c.clone())),
+        );
     }
     units
 }
@@ -159,12 +175,24 @@ fn design_cost(study: &Study, name: &str) -> f64 {
     }
 }
 
+/// Estimated cost (s) of the benchmark on case `name`'s objective.
+fn benchmark_cost(study: &Study, name: &str) -> f64 {
+    let (Some(b), Some(CaseProfile::Optimize { objective, .. })) =
+        (&study.benchmark, study.case(name).map(|c| &c.profile))
+    else {
+        return 0.0;
+    };
+    let points: usize = b.budgets.iter().sum();
+    (b.optimizers.len() * b.seeds * points) as f64 * objective_cost(study, objective)
+}
+
 /// Estimated cost (s) of a unit, without the designs it needs from other cases.
 pub fn cost(study: &Study, unit: &Unit) -> f64 {
     let sweep = study.dynamics.sweep.speeds as f64 * SPEED_S;
     let (name, sample) = match unit {
         Unit::Case(c) => (c, false),
         Unit::Sample(c, _) => (c, true),
+        Unit::Benchmark(c) => return benchmark_cost(study, c),
     };
     let Some(case) = study.case(name) else {
         return 0.0;
@@ -204,6 +232,7 @@ fn needed_designs(study: &Study, unit: &Unit) -> Vec<String> {
     let (mut next, own) = match unit {
         Unit::Case(c) => (c.clone(), false),
         Unit::Sample(c, _) => (c.clone(), true),
+        Unit::Benchmark(_) => return Vec::new(),
     };
     let mut out = Vec::new();
     let mut first = true;
@@ -262,12 +291,14 @@ pub fn split(study: &Study, selected: &[String], count: usize) -> Vec<Vec<Unit>>
     shards
 }
 
-/// A set of units as `shard.json` lists them: case names, and per case the sample indices as
-/// half-open ranges `[start, end)`.
+/// A set of units as `shard.json` lists them: case names, per case the sample indices as
+/// half-open ranges `[start, end)`, and the cases whose benchmark it holds.
 #[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct UnitList {
     pub cases: Vec<String>,
     pub samples: BTreeMap<String, Vec<[usize; 2]>>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub benchmarks: Vec<String>,
 }
 
 impl UnitList {
@@ -283,12 +314,13 @@ impl UnitList {
                         _ => ranges.push([*s, s + 1]),
                     }
                 }
+                Unit::Benchmark(c) => list.benchmarks.push(c.clone()),
             }
         }
         list
     }
 
-    /// The units, cases first.
+    /// The units: cases, samples, benchmarks.
     pub fn units(&self) -> Vec<Unit> {
         let mut out: Vec<Unit> = self.cases.iter().cloned().map(Unit::Case).collect();
         for (case, ranges) in &self.samples {
@@ -296,6 +328,7 @@ impl UnitList {
                 out.extend((r[0]..r[1]).map(|s| Unit::Sample(case.clone(), s)));
             }
         }
+        out.extend(self.benchmarks.iter().cloned().map(Unit::Benchmark));
         out
     }
 
@@ -312,6 +345,7 @@ impl UnitList {
     /// Number of units.
     pub fn len(&self) -> usize {
         self.cases.len()
+            + self.benchmarks.len()
             + self
                 .samples
                 .values()
@@ -325,11 +359,13 @@ impl UnitList {
     }
 }
 
-/// What a shard computed: its finished cases and its Monte-Carlo samples (index, outcome).
+/// What a shard computed: its finished cases, its Monte-Carlo samples (index, outcome) and its
+/// benchmarks.
 #[derive(Debug, Default, Serialize, Deserialize)]
 pub struct Payload {
     pub cases: Vec<CaseRun>,
     pub samples: BTreeMap<String, Vec<(usize, SampleOutcome)>>,
+    pub benchmarks: Vec<CaseBenchmark>,
 }
 
 impl Payload {
@@ -343,6 +379,7 @@ impl Payload {
         for (case, samples) in &self.samples {
             units.extend(samples.iter().map(|(s, _)| Unit::Sample(case.clone(), *s)));
         }
+        units.extend(self.benchmarks.iter().map(|b| Unit::Benchmark(b.case.clone())));
         UnitList::new(&units)
     }
 }
@@ -394,10 +431,15 @@ impl Role {
         }
     }
 
-    /// Whether this run computes the optimizer benchmark: the run that assembles the results
-    /// (unsharded, or the merge), not a shard. (It is not split into units yet.)
-    pub fn computes_benchmark(&self) -> bool {
-        !matches!(self, Role::Shard { .. })
+    /// The benchmark of case `name` that a shard computed (in the merge).
+    pub fn take_benchmark(&mut self, name: &str) -> Option<CaseBenchmark> {
+        match self {
+            Role::Merge(parts) => {
+                let i = parts.benchmarks.iter().position(|b| b.case == name)?;
+                Some(parts.benchmarks.swap_remove(i))
+            }
+            _ => None,
+        }
     }
 
     /// The finished case a shard computed (the merge's only source of cases).
@@ -482,6 +524,7 @@ pub fn run_shard(study_path: &Path, options: &RunOptions, spec: ShardSpec) -> Re
     let payload = Payload {
         cases: run.cases,
         samples,
+        benchmarks: run.benchmark,
     };
     debug_assert_eq!(payload.units(), listed);
     let mut bytes = Vec::new();
@@ -585,7 +628,13 @@ mod tests {
         let study = study();
         let selected: Vec<String> = study.cases.iter().map(|c| c.name.clone()).collect();
         let all = plan(&study, &selected);
-        assert_eq!(all.len(), selected.len() + 200, "cases and F's 200 samples");
+        let benchmarks = study.benchmark.as_ref().map_or(0, |b| b.cases.len());
+        assert!(benchmarks > 0, "the paper's study benchmarks its optimizers");
+        assert_eq!(
+            all.len(),
+            selected.len() + 200 + benchmarks,
+            "cases, F's 200 samples and the benchmarked cases"
+        );
         for n in [1, 2, 3, 7, 300] {
             let shards = split(&study, &selected, n);
             assert_eq!(shards.len(), n);
