@@ -41,6 +41,7 @@
 //! 3. E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary Differential Equations I*, 2nd ed.,
 //!    1993, II.5 (DOPRI5).
 
+pub mod continuation;
 mod dopri5;
 pub mod model;
 mod ode;

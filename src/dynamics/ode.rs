@@ -28,6 +28,13 @@ pub trait OdeModel {
     fn rhs(&self, at: &Self::Frozen, y: State) -> State;
     /// ∂f/∂y (row i = component i of f).
     fn jacobian(&self, at: &Self::Frozen, y: State) -> [[f64; 2]; 2];
+    /// The longest step [`Radau5`](super::Radau5) may take from (t, y) (`at` the coefficients
+    /// of t): a time scale of the Jacobian that the error estimate of y does not see, such as
+    /// the thin contact layer that the variational equations of the shooting must resolve.
+    /// Default: none.
+    fn step_limit(&self, _t: f64, _at: &Self::Frozen, _y: State) -> f64 {
+        f64::INFINITY
+    }
 }
 
 /// Error tolerances and work limit of one integration.

@@ -519,7 +519,7 @@ impl Integrator for Radau5 {
             };
             let (h, evals) =
                 initial_step(model, self.t, self.y, self.f0, &settings, 5, t_end - self.t);
-            self.h = h;
+            self.h = h.min(model.step_limit(self.t, &start, self.y));
             self.stats.rhs_evaluations += evals;
         }
         // The step proposed before it was cut to land on t_end; resumed with after landing.
@@ -664,11 +664,13 @@ impl Integrator for Radau5 {
                 if self.reject {
                     hnew = hnew.min(h);
                 }
+                let limit = model.step_limit(self.t, &start, self.y);
+                hnew = hnew.min(limit);
                 self.reject = false;
                 if last {
                     // A step shortened only to land on t_end says nothing about accuracy: resume
                     // with the step proposed before the cut unless the cut step was rejected.
-                    self.h = if cut_rejected { hnew } else { hnew.max(h_free) };
+                    self.h = if cut_rejected { hnew } else { hnew.max(h_free) }.min(limit);
                     self.need_jac = self.theta > THET;
                     return Ok(());
                 }

@@ -135,20 +135,34 @@ fn illinois<G: Fn(f64) -> f64>(g: G, mut a: f64, mut fa: f64, mut b: f64, mut fb
     c
 }
 
-/// Statistics over the recorded periods (see the module doc).
-struct Recorder<'a> {
-    model: &'a MeshAtSpeed,
+/// Mean, RMS and extremes of x̄ over whole steps of the dense output (see the module doc):
+/// the one definition of the RMS shared by the sweeps and the periodic orbits of
+/// [`continuation`](super::continuation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Moments {
     x_ref: f64,
     s1: f64,
     s2: f64,
     duration: f64,
     max: f64,
     min: f64,
-    min_contact: f64,
 }
 
-impl StepObserver for Recorder<'_> {
-    fn accepted<D: DenseStep>(&mut self, d: &D) {
+impl Moments {
+    /// Empty statistics; `x_ref` (the first recorded x̄) only conditions the sums.
+    pub(crate) fn new(x_ref: f64) -> Self {
+        Self {
+            x_ref,
+            s1: 0.0,
+            s2: 0.0,
+            duration: 0.0,
+            max: f64::NEG_INFINITY,
+            min: f64::INFINITY,
+        }
+    }
+
+    /// Adds one accepted step.
+    pub(crate) fn add<D: DenseStep>(&mut self, d: &D) {
         let (t0, t1) = (d.t_old(), d.t_new());
         let h = t1 - t0;
         for (node, w) in GAUSS5 {
@@ -168,7 +182,41 @@ impl StepObserver for Recorder<'_> {
             self.max = self.max.max(x);
             self.min = self.min.min(x);
         }
+    }
+
+    /// RMS of x̄ − mean(x̄).
+    pub(crate) fn rms(&self) -> f64 {
+        let m1 = self.s1 / self.duration;
+        (self.s2 / self.duration - m1 * m1).max(0.0).sqrt()
+    }
+
+    /// Mean of x̄.
+    pub(crate) fn mean(&self) -> f64 {
+        self.x_ref + self.s1 / self.duration
+    }
+
+    pub(crate) fn max(&self) -> f64 {
+        self.max
+    }
+
+    pub(crate) fn min(&self) -> f64 {
+        self.min
+    }
+}
+
+/// Statistics over the recorded periods (see the module doc).
+struct Recorder<'a> {
+    model: &'a MeshAtSpeed,
+    moments: Moments,
+    min_contact: f64,
+}
+
+impl StepObserver for Recorder<'_> {
+    fn accepted<D: DenseStep>(&mut self, d: &D) {
+        self.moments.add(d);
         if self.model.has_error() {
+            let (t0, t1) = (d.t_old(), d.t_new());
+            let (y0, y1) = (d.eval(t0), d.eval(t1));
             let m = self.model;
             let g = |t: f64| d.eval(t)[1] - m.error(t).1;
             let (g0, g1) = (y0[1] - m.error(t0).1, y1[1] - m.error(t1).1);
@@ -180,7 +228,7 @@ impl StepObserver for Recorder<'_> {
                 self.min_contact = self.min_contact.min(d.eval(t)[0] - m.error(t).0);
             }
         } else {
-            self.min_contact = self.min;
+            self.min_contact = self.moments.min;
         }
     }
 }
@@ -422,12 +470,7 @@ pub fn steady_response<I: Integrator>(
     let poincare = integ.state();
     let mut rec = Recorder {
         model,
-        x_ref: poincare[0],
-        s1: 0.0,
-        s2: 0.0,
-        duration: 0.0,
-        max: f64::NEG_INFINITY,
-        min: f64::INFINITY,
+        moments: Moments::new(poincare[0]),
         min_contact: f64::INFINITY,
     };
     let transient_periods = periods;
@@ -438,15 +481,13 @@ pub fn steady_response<I: Integrator>(
         integ.set_time(0.0);
         periods += 1;
     }
-    let m1 = rec.s1 / rec.duration;
-    let var = (rec.s2 / rec.duration - m1 * m1).max(0.0);
     let mut stats = integ.stats();
     stats += extra_stats;
     Ok(SpeedResponse {
-        rms: var.sqrt(),
-        max: rec.max,
-        min: rec.min,
-        mean: rec.x_ref + m1,
+        rms: rec.moments.rms(),
+        max: rec.moments.max,
+        min: rec.moments.min,
+        mean: rec.moments.mean(),
         steady: converged == Some(1),
         periodicity: converged,
         contact_loss: rec.min_contact < 1.0,

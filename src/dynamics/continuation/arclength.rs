@@ -1,0 +1,374 @@
+//! Pseudo-arclength continuation of a branch of period-n orbits in the frequency ratio Ω.
+//!
+//! The unknowns are u = (x, Ω) ∈ ℝ³ (x = (x̄, x̄') on the Poincaré section at phase 0). From a
+//! point u_k with unit tangent t_k (the null vector of the 2×3 Jacobian [M − I | ∂Pⁿ/∂Ω],
+//! i.e. the cross product of its rows, oriented so that t_k·t_{k−1} > 0), the predictor is
+//! u_k + Δs t_k and the corrector is Newton's method on
+//!
+//! ```text
+//!   Pⁿ(x; Ω) − x = 0,     t_k · (u − u_k) − Δs = 0,
+//! ```
+//!
+//! with the bordered Jacobian [[M − I, ∂Pⁿ/∂Ω], [t_kᵀ]] (Keller's pseudo-arclength condition;
+//! Seydel 4.4–4.5, Doedel's AUTO notes, *Lecture notes on numerical analysis of nonlinear
+//! equations*, 2.2). The system stays regular at folds, where Ω turns back, so the branch is
+//! followed through them.
+//!
+//! **Step control.** Δs grows by 1.6 after a corrector that needed at most 2 evaluations and
+//! shrinks by 0.6 after one that needed 5 or more, within [`FrfSettings::step_min`],
+//! [`FrfSettings::step_max`]; a failed corrector or a tangent turning by more than
+//! [`FrfSettings::max_turn_deg`] halves it. Below `step_min` the branch ends with a step-size
+//! collapse, reported with the speed where it happened.
+//!
+//! **Events** between two accepted points (see [`super::bifurcation`]): a sign change of a test
+//! function of [`super::floquet`] is located and the bifurcation point inserted in the branch.
+//!
+//! **Ends.** A direction ends where Ω leaves the range (the last point is solved at the bound
+//! exactly), where the branch closes on its start or on a shifted copy of it (an isola, or a
+//! loop), where a period-n orbit collapses onto one of a divisor period (the far end of a
+//! period-doubled branch), where it runs onto a branch computed before, where the orbit leaves
+//! the model's range ([`FrfSettings::max_abs_x_bar`]), at the point cap, or at a failure.
+
+use super::bifurcation::{self, Event};
+use crate::dynamics::ode::State;
+use super::settings::FrfSettings;
+use super::shooting::{ForcedSystem, Orbit, ShootingError, period_map, refine};
+
+/// A vector (x̄, x̄', wΩ): the continuation's unknowns, Ω weighted by [`OMEGA_WEIGHT`].
+pub(crate) type Vec3 = [f64; 3];
+
+/// The weight w of Ω in the arclength. At low speed the section point of the near-linear
+/// response circles through a small loop (0.01 in x̄) at each superharmonic resonance Ω = 1/k,
+/// 0.01 apart in Ω; unweighted, those loops would limit the turn of the tangent to a few 10⁻⁴
+/// of arclength per step. Weighted, they are wiggles on a line in w·Ω, and Δs bounds ΔΩ by
+/// Δs/w.
+pub(crate) const OMEGA_WEIGHT: f64 = 10.0;
+
+/// (x̄, x̄', wΩ) of a section point and Ω.
+pub(crate) fn unknowns(x: State, omega: f64) -> Vec3 {
+    [x[0], x[1], OMEGA_WEIGHT * omega]
+}
+
+pub(crate) fn dot(a: Vec3, b: Vec3) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn norm(a: Vec3) -> f64 {
+    dot(a, a).sqrt()
+}
+
+fn axpy(a: f64, x: Vec3, y: Vec3) -> Vec3 {
+    [y[0] + a * x[0], y[1] + a * x[1], y[2] + a * x[2]]
+}
+
+fn sub(a: Vec3, b: Vec3) -> Vec3 {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+/// A converged point of a branch and its unit tangent.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Point {
+    pub orbit: Orbit,
+    pub tangent: Vec3,
+    /// The bifurcation located at this point, if any.
+    pub event: Option<bifurcation::Kind>,
+}
+
+impl Point {
+    pub fn u(&self) -> Vec3 {
+        unknowns(self.orbit.point(), self.orbit.omega)
+    }
+}
+
+/// Unit null vector of [M − I | ∂Pⁿ/∂Ω], oriented along `reference`; `None` at a branch point,
+/// where the two rows are parallel.
+pub(crate) fn tangent(orbit: &Orbit, reference: Vec3) -> Option<Vec3> {
+    let m = orbit.map.monodromy;
+    let w = orbit.map.d_omega;
+    let r0 = [m[0][0] - 1.0, m[0][1], w[0] / OMEGA_WEIGHT];
+    let r1 = [m[1][0], m[1][1] - 1.0, w[1] / OMEGA_WEIGHT];
+    let c = [
+        r0[1] * r1[2] - r0[2] * r1[1],
+        r0[2] * r1[0] - r0[0] * r1[2],
+        r0[0] * r1[1] - r0[1] * r1[0],
+    ];
+    let n = norm(c);
+    if !(n > 1e-14 * norm(r0) * norm(r1)) {
+        return None;
+    }
+    let s = if dot(c, reference) < 0.0 { -1.0 } else { 1.0 };
+    Some([s * c[0] / n, s * c[1] / n, s * c[2] / n])
+}
+
+/// Solves the 3×3 system a x = b by Cramer's rule; `None` when singular.
+fn solve3(a: [Vec3; 3], b: Vec3) -> Option<Vec3> {
+    let det = |m: [Vec3; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let d = det(a);
+    let mut x = [0.0; 3];
+    for (i, xi) in x.iter_mut().enumerate() {
+        let mut m = a;
+        for r in 0..3 {
+            m[r][i] = b[r];
+        }
+        *xi = det(m) / d;
+    }
+    (d != 0.0 && x.iter().all(|v| v.is_finite())).then_some(x)
+}
+
+/// The corrector: Newton on the periodicity condition and t·(u − from) = σ, from the
+/// predictor from + σ t. Returns the orbit and the map evaluations used.
+pub(crate) fn correct<S: ForcedSystem>(
+    system: &S,
+    period: u32,
+    from: Vec3,
+    t: Vec3,
+    sigma: f64,
+    s: &FrfSettings,
+) -> Result<(Orbit, u32), ShootingError> {
+    let integrator = s.integrator();
+    let predictor = axpy(sigma, t, from);
+    let mut u = predictor;
+    let mut step = f64::INFINITY;
+    for it in 1..=s.newton_iterations {
+        let omega = u[2] / OMEGA_WEIGHT;
+        if !(omega > 0.0) {
+            return Err(ShootingError::NoConvergence {
+                omega,
+                iterations: it,
+                step,
+                tol: s.newton_tol,
+            });
+        }
+        let model = system.at_ratio(omega);
+        let map = period_map(&model, omega, period, [u[0], u[1]], &integrator)?;
+        let (m, w, r) = (map.monodromy, map.d_omega, map.residual());
+        let jac = [
+            [m[0][0] - 1.0, m[0][1], w[0] / OMEGA_WEIGHT],
+            [m[1][0], m[1][1] - 1.0, w[1] / OMEGA_WEIGHT],
+            t,
+        ];
+        let g = dot(t, sub(u, from)) - sigma;
+        let du = solve3(jac, [-r[0], -r[1], -g]).ok_or(ShootingError::SingularNewton { omega })?;
+        step = du.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        if step <= s.newton_tol {
+            return Ok((Orbit { omega, period, map }, it));
+        }
+        u = axpy(1.0, du, u);
+        // A corrector that wanders further than the step itself is heading for another
+        // branch or diverging.
+        if norm(sub(u, predictor)) > sigma.abs().max(10.0 * s.newton_tol) {
+            break;
+        }
+    }
+    Err(ShootingError::NoConvergence {
+        omega: u[2] / OMEGA_WEIGHT,
+        iterations: s.newton_iterations,
+        step,
+        tol: s.newton_tol,
+    })
+}
+
+/// How one direction of a branch ended.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum End {
+    /// Ω reached the bound of the range (Ω of the bound).
+    Range(f64),
+    /// The branch came back to its start, or to the start shifted by `shift` periods.
+    Closed { shift: usize },
+    /// The orbit collapsed onto one of period `period` (at Ω).
+    Collapsed { period: u32, omega: f64 },
+    /// The branch ran onto an already computed branch (index) at Ω.
+    Joined { branch: usize, omega: f64 },
+    /// An orbit reached |x̄| > [`FrfSettings::max_abs_x_bar`] at Ω.
+    Amplitude(f64),
+    /// Too many points.
+    PointCap,
+    /// The step size fell below its minimum at Ω; the last corrector's error.
+    StepCollapse { omega: f64, error: String },
+}
+
+/// One direction of a branch: the points after the start, in order, and how it ended.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Direction {
+    pub points: Vec<Point>,
+    pub end: End,
+}
+
+/// The points of the range's bound `bound` between `a` and `b` (which straddle it), solved at
+/// Ω = bound from the linear interpolation.
+fn at_bound<S: ForcedSystem>(
+    system: &S,
+    period: u32,
+    a: &Point,
+    b: &Orbit,
+    bound: f64,
+    s: &FrfSettings,
+) -> Option<Orbit> {
+    let (ua, ub) = (a.u(), unknowns(b.point(), b.omega));
+    let f = (bound - a.orbit.omega) / (b.omega - a.orbit.omega);
+    let x = [ua[0] + f * (ub[0] - ua[0]), ua[1] + f * (ub[1] - ua[1])];
+    refine(
+        system,
+        bound,
+        period,
+        x,
+        &s.integrator(),
+        s.newton_tol,
+        s.newton_iterations,
+    )
+    .ok()
+}
+
+/// Largest distance between the iterates d periods apart: 0 when the period-n orbit is one
+/// of period d.
+pub(crate) fn divisor_gap(orbit: &Orbit, d: usize) -> f64 {
+    let it = &orbit.map.iterates;
+    let n = it.len() - 1;
+    (0..=n - d)
+        .map(|k| (it[k + d][0] - it[k][0]).abs().max((it[k + d][1] - it[k][1]).abs()))
+        .fold(0.0, f64::max)
+}
+
+/// Orbits of a period-n branch within this gap (max norm) of a divisor-period orbit have
+/// collapsed onto it.
+pub(crate) const COLLAPSE_GAP: f64 = 1e-3;
+
+/// Distance from `p` to the segment a–b.
+fn distance_to_segment(p: Vec3, a: Vec3, b: Vec3) -> f64 {
+    let ab = sub(b, a);
+    let l2 = dot(ab, ab);
+    let f = if l2 > 0.0 {
+        (dot(sub(p, a), ab) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    norm(sub(p, axpy(f, ab, a)))
+}
+
+/// Follows the branch from `start` along `direction` (a unit tangent) within Ω ∈ [lo, hi]
+/// (module doc). `start_copies` are the start and its shifted copies (the other iterates of
+/// its orbit, at the same Ω): reaching one closes the branch. `joins` tells whether an orbit
+/// lies on an already computed branch (its index): the direction ends there.
+pub(crate) fn follow<S: ForcedSystem>(
+    system: &S,
+    start: &Point,
+    direction: Vec3,
+    (lo, hi): (f64, f64),
+    start_copies: &[Vec3],
+    joins: &dyn Fn(&Orbit) -> Option<usize>,
+    s: &FrfSettings,
+) -> Direction {
+    let period = start.orbit.period;
+    let cos_turn = s.max_turn_deg.to_radians().cos();
+    let mut points: Vec<Point> = Vec::new();
+    let mut t = direction;
+    let mut ds = s.step_initial;
+    let mut travelled = 0.0;
+    let end = loop {
+        let cur = points.last().unwrap_or(start).clone();
+        let uc = cur.u();
+        let oc = cur.orbit.omega;
+        if (oc <= lo && t[2] <= 0.0) || (oc >= hi && t[2] >= 0.0) {
+            break End::Range(oc);
+        }
+        if points.len() >= s.max_points {
+            break End::PointCap;
+        }
+        let attempt = correct(system, period, uc, t, ds, s).and_then(|(orbit, it)| {
+            tangent(&orbit, t)
+                .map(|tn| (orbit, tn, it))
+                .ok_or(ShootingError::SingularNewton { omega: oc })
+        });
+        let (orbit, tn, it) = match attempt {
+            Ok(v) => v,
+            Err(e) => {
+                ds *= 0.5;
+                if ds < s.step_min {
+                    break End::StepCollapse {
+                        omega: oc,
+                        error: e.to_string(),
+                    };
+                }
+                continue;
+            }
+        };
+        if dot(t, tn) < cos_turn && ds > 2.0 * s.step_min {
+            ds *= 0.5;
+            continue;
+        }
+        let new = Point {
+            orbit,
+            tangent: tn,
+            event: None,
+        };
+        // Leaving the range: the last point at the bound.
+        let om = new.orbit.omega;
+        if om < lo || om > hi {
+            let bound = if om < lo { lo } else { hi };
+            if let Some(orbit) = at_bound(system, period, &cur, &new.orbit, bound, s) {
+                let tangent = tangent(&orbit, t).unwrap_or(t);
+                points.push(Point {
+                    orbit,
+                    tangent,
+                    event: None,
+                });
+            }
+            break End::Range(bound);
+        }
+        for e in bifurcation::detect(system, &cur, &new, t, ds, s) {
+            let Event { kind, orbit } = e;
+            let tangent = tangent(&orbit, t).unwrap_or(t);
+            points.push(Point {
+                orbit,
+                tangent,
+                event: Some(kind),
+            });
+        }
+        let un = new.u();
+        let seg = norm(sub(un, uc));
+        travelled += seg;
+        points.push(new);
+        let last = points.last().expect("just pushed");
+        if last.orbit.map.max.max(-last.orbit.map.min) > s.max_abs_x_bar {
+            break End::Amplitude(last.orbit.omega);
+        }
+        // Collapse onto a divisor period.
+        if let Some(d) = (1..period as usize)
+            .filter(|d| period as usize % d == 0)
+            .find(|&d| divisor_gap(&last.orbit, d) < COLLAPSE_GAP)
+        {
+            break End::Collapsed {
+                period: d as u32,
+                omega: last.orbit.omega,
+            };
+        }
+        if let Some(branch) = joins(&last.orbit) {
+            break End::Joined {
+                branch,
+                omega: last.orbit.omega,
+            };
+        }
+        // Back at the start (or a shifted copy of it).
+        if points.len() >= 3
+            && travelled > 2.0 * seg
+            && let Some(shift) = start_copies
+                .iter()
+                .position(|&c| distance_to_segment(c, uc, un) <= 0.1 * seg + 1e-6)
+        {
+            break End::Closed { shift };
+        }
+        t = tn;
+        ds = if it <= 2 {
+            (ds * 1.6).min(s.step_max)
+        } else if it >= 5 {
+            (ds * 0.6).max(s.step_min)
+        } else {
+            ds
+        };
+    };
+    Direction { points, end }
+}

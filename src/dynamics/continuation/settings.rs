@@ -1,0 +1,127 @@
+//! The settings of a frequency response ([`FrfSettings`]), every default in one place.
+
+use serde::{Deserialize, Serialize};
+
+use crate::dynamics::DynamicsError;
+use crate::dynamics::ode::IntegratorSettings;
+
+/// Settings of the shooting, the continuation and the branch switching. Lengths along a
+/// branch are Euclidean in (x̄, x̄', Ω) on the Poincaré section.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FrfSettings {
+    /// Relative and absolute local error tolerances of RADAU5 on the map.
+    pub rtol: f64,
+    pub atol: f64,
+    /// Step attempts allowed per map evaluation.
+    pub max_steps: u64,
+    /// Newton converges when its step (max norm in x̄, x̄', Ω) is at most this.
+    pub newton_tol: f64,
+    /// Map evaluations allowed per Newton solve.
+    pub newton_iterations: u32,
+    /// First, smallest and largest arclength step.
+    pub step_initial: f64,
+    pub step_min: f64,
+    pub step_max: f64,
+    /// Largest turn of the tangent between two points (deg); a larger one halves the step.
+    pub max_turn_deg: f64,
+    /// Longest period (in mesh periods) of a branch: starts of longer periods are skipped and
+    /// period doubling is not followed beyond it.
+    pub max_period: u32,
+    /// Points allowed per branch.
+    pub max_points: usize,
+    /// Distance from a period-doubling point along the critical eigenvector at which the
+    /// doubled branch is first solved.
+    pub switch_offset: f64,
+    /// A branch ends where an orbit reaches |x̄| beyond this (in half backlashes): the
+    /// model's range. Near the parametric resonance the branches of the backlash model grow
+    /// without bound towards a vertical asymptote in speed (the large-amplitude orbits of a
+    /// piecewise-linear oscillator exist only where its linear parametric system has a
+    /// multiplier 1); 5 half backlashes are 20 times the static deflection of the paper's pair.
+    pub max_abs_x_bar: f64,
+}
+
+impl Default for FrfSettings {
+    /// RADAU5 at rtol = 1e-9, atol = 1e-11, 10⁶ steps per map; Newton to 1e-7 in at most
+    /// 8 evaluations; arclength steps from 10⁻² in [10⁻⁷, 0.05] with at most 12° of turn;
+    /// periods up to 8; 5000 points per branch; branch switching at 10⁻² from the
+    /// period-doubling point; branches end at |x̄| = 5.
+    fn default() -> Self {
+        Self {
+            rtol: 1e-9,
+            atol: 1e-11,
+            max_steps: 1_000_000,
+            newton_tol: 1e-7,
+            newton_iterations: 8,
+            step_initial: 0.02,
+            step_min: 1e-7,
+            step_max: 0.2,
+            max_turn_deg: 20.0,
+            max_period: 8,
+            max_points: 5000,
+            switch_offset: 1e-2,
+            max_abs_x_bar: 5.0,
+        }
+    }
+}
+
+impl FrfSettings {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<(), DynamicsError> {
+        let bad = |field: &'static str, reason: String| {
+            Err(DynamicsError::InvalidSettings { field, reason })
+        };
+        for (field, v) in [
+            ("atol", self.atol),
+            ("newton_tol", self.newton_tol),
+            ("step_initial", self.step_initial),
+            ("step_min", self.step_min),
+            ("step_max", self.step_max),
+            ("max_turn_deg", self.max_turn_deg),
+            ("switch_offset", self.switch_offset),
+            ("max_abs_x_bar", self.max_abs_x_bar),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return bad(field, format!("must be finite and > 0, is {v}"));
+            }
+        }
+        if !(self.rtol.is_finite() && self.rtol > 1e-15 && self.rtol < 1.0) {
+            return bad("rtol", format!("must be in (1e-15, 1), is {}", self.rtol));
+        }
+        if !(self.step_min <= self.step_initial && self.step_initial <= self.step_max) {
+            return bad(
+                "step_initial",
+                format!(
+                    "must lie in [step_min, step_max] = [{}, {}], is {}",
+                    self.step_min, self.step_max, self.step_initial
+                ),
+            );
+        }
+        if self.max_turn_deg >= 90.0 {
+            return bad(
+                "max_turn_deg",
+                format!("must be < 90, is {}", self.max_turn_deg),
+            );
+        }
+        for (field, v) in [
+            ("max_steps", self.max_steps),
+            ("newton_iterations", self.newton_iterations as u64),
+            ("max_period", self.max_period as u64),
+            ("max_points", self.max_points as u64),
+        ] {
+            if v == 0 {
+                return bad(field, "must be ≥ 1".into());
+            }
+        }
+        Ok(())
+    }
+
+    pub fn integrator_pub(&self) -> IntegratorSettings { self.integrator() }
+    pub(crate) fn integrator(&self) -> IntegratorSettings {
+        IntegratorSettings {
+            rtol: self.rtol,
+            atol: self.atol,
+            max_steps: self.max_steps,
+        }
+    }
+}

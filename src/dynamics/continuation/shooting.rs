@@ -1,0 +1,513 @@
+//! Shooting: the map of n forcing periods with its derivatives, and Newton's method on
+//! Pⁿ(x) − x = 0.
+//!
+//! **The map.** For a system forced at the frequency ratio Ω, whose vector field f(τ, y)
+//! depends on time only through the phase θ = Ωτ ([`ForcedSystem`]), P(x; Ω) is the state at
+//! τ = T = 2π/Ω from x at τ = 0, and Pⁿ its n-th iterate (the integrator's clock is set back to 0
+//! after every period, as in the sweeps). It is integrated by the project's [`Radau5`].
+//!
+//! **Derivatives from the variational equations.** Along the solution,
+//!
+//! ```text
+//!   Φ' = J(τ, y) Φ,          Φ(0) = I,     M = Φ(nT) = ∂Pⁿ/∂x   (the monodromy matrix),
+//!   W' = J(τ, y) W − f/Ω,    W(0) = 0,     W(nT) = ∂Pⁿ/∂Ω       (at fixed phase θ = Ωτ),
+//! ```
+//!
+//! with the exact Jacobian J = ∂f/∂y of the model. The second line is the variational equation
+//! of dψ/dθ = g(θ, ψ)/Ω, ψ(θ) = y(θ/Ω), written back in τ: the end phase 2πn does not move
+//! with Ω, so no end-time term appears. Both are integrated alongside, on the same steps and by
+//! the same method: on each accepted RADAU5 step [τ₀, τ₀ + h] the Radau IIA collocation
+//! (nodes c, matrix A) of the linear system at the step's stage values Y_i = u(τ₀ + c_i h)
+//! (u the step's collocation polynomial, which RADAU5's dense output is),
+//!
+//! ```text
+//!   (I − h (A ⊗ I) diag(J_i)) ΔZ = h (A ⊗ I) [diag(J_i) (𝟙 ⊗ Z₀) + b],
+//! ```
+//!
+//! gives the step's propagator S = I + ΔZ₃ (b = 0, Z₀ = I) and forcing term q (Z₀ = 0,
+//! b_i = −f(Y_i)/Ω), and Φ ← SΦ, W ← SW + q. This is internal numerical differentiation (Bock):
+//! Φ is the exact derivative of the discrete map on those steps, so Newton converges
+//! quadratically down to the integration noise, while the variational equations are still
+//! solved to the order of the method. No finite differences are involved. The accuracy check
+//! is Liouville's formula, det M = exp(n T tr J), exact for the models here because tr J = −2ζ
+//! is constant ([`ForcedSystem::jacobian_trace`]).
+//!
+//! **Statistics** of the orbit (RMS of x̄ − mean x̄, max, min, mean over the n periods) come
+//! from the same integration with the sweeps' quadrature ([`Moments`]), so the RMS of a branch
+//! point and of a sweep point are the same quantity.
+//!
+//! **Newton at fixed Ω** ([`refine`]): x ← x − (M − I)⁻¹(Pⁿ(x) − x) until the step is below
+//! the tolerance; the point, its monodromy and statistics are those of the last evaluation.
+//!
+//! # References
+//! * R. Seydel, *Practical Bifurcation and Stability Analysis*, 3rd ed., Springer 2010,
+//!   sections 7.1–7.3 (shooting, monodromy matrix, Newton on the periodicity condition).
+//! * A. H. Nayfeh, B. Balachandran, *Applied Nonlinear Dynamics*, Wiley 1995, sections 3.2 and
+//!   6.1 (Floquet theory, shooting for forced systems).
+//! * H. G. Bock, *Numerical treatment of inverse problems in chemical reaction kinetics*, 1981
+//!   (internal numerical differentiation).
+//! * E. Hairer, G. Wanner, *Solving Ordinary Differential Equations II*, 2nd ed., 1996, IV.5
+//!   and IV.8 (Radau IIA coefficients, RADAU5's dense output).
+
+use std::f64::consts::TAU;
+
+use crate::dynamics::ode::{
+    DenseStep, IntegrationError, Integrator, IntegratorSettings, OdeModel, State, StepObserver,
+};
+use crate::dynamics::radau5::Radau5;
+use crate::dynamics::response::Moments;
+use crate::dynamics::{GearMesh, MeshAtSpeed, MeshCoefficients};
+
+/// A 2×2 matrix, row-major.
+pub type Mat2 = [[f64; 2]; 2];
+
+/// A system forced periodically whose vector field depends on time only through the phase
+/// Ωτ, with a Jacobian of constant trace: what the continuation needs of a model.
+pub trait ForcedSystem: Sync {
+    /// The right-hand side at one frequency ratio.
+    type Model: OdeModel + Sync;
+    /// The model at frequency ratio Ω (forcing period 2π/Ω in τ).
+    fn at_ratio(&self, omega: f64) -> Self::Model;
+    /// tr ∂f/∂y, the same everywhere (−2ζ for a linearly damped oscillator).
+    fn jacobian_trace(&self) -> f64;
+    /// The state a first orbit is sought from at the lowest frequency (at rest in static
+    /// equilibrium).
+    fn rest_state(&self) -> State;
+    /// The speed (rpm for the gear mesh) of frequency ratio Ω, for the output.
+    fn rpm(&self, omega: f64) -> f64;
+}
+
+impl ForcedSystem for GearMesh {
+    type Model = ResolvedMesh;
+    fn at_ratio(&self, omega: f64) -> ResolvedMesh {
+        ResolvedMesh {
+            inner: GearMesh::at_ratio(self, omega),
+            lambda_b: self.lambda_b,
+        }
+    }
+    fn jacobian_trace(&self) -> f64 {
+        -2.0 * self.zeta
+    }
+    fn rest_state(&self) -> State {
+        [self.static_deflection(), 0.0]
+    }
+    fn rpm(&self, omega: f64) -> f64 {
+        omega / self.mesh_frequency_ratio(1.0)
+    }
+}
+
+/// The gear mesh with steps that resolve the contact layers.
+///
+/// The smoothed contact functions F₁, F₂ switch their slope from 0 to 1 within
+/// |a| ≲ [`LAYER`], a = λb (x̄ − ē ∓ 1), about 10⁻³ of the backlash: a force kink that the
+/// error estimate of x̄ hardly sees, but a jump of the Jacobian that the variational equations
+/// must integrate through. A step straddling the layer gets ∫J wrong by up to the step length
+/// and the monodromy matrix by 10⁻³–10⁻² (measured on case A at 11 000 rpm: multipliers that
+/// moved in the third digit between rtol = 10⁻⁸ and 10⁻¹²). So inside the layer a step may
+/// change a by at most [`LAYER_STEP`]·(1 + |a|/2) (finest where tanh bends most), and on the
+/// way to it a step may cover at most half the remaining distance, both from the contact
+/// velocity x̄' − ē' and the acceleration x̄''. With this the multipliers agree with a
+/// finite-difference monodromy at rtol = 10⁻¹² to about 10⁻⁷ (10⁻⁶ with a step of 1).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ResolvedMesh {
+    inner: MeshAtSpeed,
+    lambda_b: f64,
+}
+
+/// Half-width of the contact layer in a = λb(x̄ − ē ∓ 1): beyond it the slope of F₁, F₂
+/// differs from 0 or 1 by less than 10⁻⁵.
+pub const LAYER: f64 = 7.0;
+/// Largest change of a per step at the middle of the layer.
+pub const LAYER_STEP: f64 = 0.5;
+
+/// The time to move by `dx` at speed `u` and acceleration `acc` (magnitudes).
+fn time_to_cover(dx: f64, u: f64, acc: f64) -> f64 {
+    let (u, acc) = (u.abs(), acc.abs());
+    2.0 * dx / (u + (u * u + 2.0 * acc * dx).sqrt())
+}
+
+impl OdeModel for ResolvedMesh {
+    type Frozen = MeshCoefficients;
+    fn freeze(&self, t: f64) -> MeshCoefficients {
+        self.inner.freeze(t)
+    }
+    fn rhs(&self, at: &MeshCoefficients, y: State) -> State {
+        self.inner.rhs(at, y)
+    }
+    fn jacobian(&self, at: &MeshCoefficients, y: State) -> Mat2 {
+        self.inner.jacobian(at, y)
+    }
+    fn step_limit(&self, t: f64, at: &MeshCoefficients, y: State) -> f64 {
+        let de = if self.inner.has_error() {
+            self.inner.error(t).1
+        } else {
+            0.0
+        };
+        let acc = self.inner.rhs(at, y)[1];
+        let (c, u) = (y[0] - at.e, y[1] - de);
+        let lb = self.lambda_b;
+        let mut h = f64::INFINITY;
+        for edge in [1.0, -1.0] {
+            let d = c - edge;
+            let a = (lb * d).abs();
+            if a < LAYER {
+                h = h.min(time_to_cover(LAYER_STEP * (1.0 + 0.5 * a) / lb, u, acc));
+            } else if d * u < 0.0 || d * acc < 0.0 {
+                let gap = d.abs() - LAYER / lb;
+                let entry = time_to_cover(LAYER_STEP * (1.0 + 0.5 * LAYER) / lb, u, acc);
+                h = h.min((0.5 * time_to_cover(gap, u, acc)).max(entry));
+            }
+        }
+        h
+    }
+}
+
+const SQ6: f64 = 2.449_489_742_783_178;
+/// Radau IIA nodes and coefficient matrix (Hairer–Wanner II, Table IV.5.6).
+const C: [f64; 3] = [(4.0 - SQ6) / 10.0, (4.0 + SQ6) / 10.0, 1.0];
+const A: [[f64; 3]; 3] = [
+    [
+        (88.0 - 7.0 * SQ6) / 360.0,
+        (296.0 - 169.0 * SQ6) / 1800.0,
+        (-2.0 + 3.0 * SQ6) / 225.0,
+    ],
+    [
+        (296.0 + 169.0 * SQ6) / 1800.0,
+        (88.0 + 7.0 * SQ6) / 360.0,
+        (-2.0 - 3.0 * SQ6) / 225.0,
+    ],
+    [(16.0 - SQ6) / 36.0, (16.0 + SQ6) / 36.0, 1.0 / 9.0],
+];
+
+/// Steps that keep Radau IIA's numerical damping of the tangent dynamics below Liouville's
+/// accuracy target: on an oscillation of local frequency ω (the spectral radius of J) one step
+/// multiplies det Φ by |R(iωh)|² = 1 − (ωh)⁶/3600 instead of 1 (R the method's stability
+/// function). The orbit itself can be far smoother than its tangent dynamics (at low speed
+/// it follows the slow mesh stiffness quasi-statically while Φ oscillates at ω_n), so the
+/// error estimate of y does not bound this. Over a map of duration nT the steps ωh ≤ y add up
+/// to an error of about ω nT y⁵/3600; `max_oscillation_step` chooses y so that this is
+/// [`LIOUVILLE_BUDGET`].
+struct Resolved<'a, M: OdeModel> {
+    model: &'a M,
+    /// Largest ωh per step.
+    y: f64,
+}
+
+/// The relative error of det M that the step limit of [`Resolved`] aims at, per map.
+pub const LIOUVILLE_BUDGET: f64 = 3e-9;
+
+/// ωh per step for a map of duration `duration` with frequencies up to `omega`.
+fn max_oscillation_step(omega: f64, duration: f64) -> f64 {
+    (3600.0 * LIOUVILLE_BUDGET / (omega * duration)).powf(0.2).min(0.2)
+}
+
+/// Spectral radius of the Jacobian of `model` at (t, y).
+fn jacobian_radius<M: OdeModel>(model: &M, at: &M::Frozen, y: State) -> f64 {
+    let j = model.jacobian(at, y);
+    let half = 0.5 * (j[0][0] + j[1][1]);
+    let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+    let disc = half * half - det;
+    if disc >= 0.0 {
+        half.abs() + disc.sqrt()
+    } else {
+        det.sqrt()
+    }
+}
+
+impl<M: OdeModel> OdeModel for Resolved<'_, M> {
+    type Frozen = M::Frozen;
+    fn freeze(&self, t: f64) -> M::Frozen {
+        self.model.freeze(t)
+    }
+    fn rhs(&self, at: &M::Frozen, y: State) -> State {
+        self.model.rhs(at, y)
+    }
+    fn jacobian(&self, at: &M::Frozen, y: State) -> Mat2 {
+        self.model.jacobian(at, y)
+    }
+    fn step_limit(&self, t: f64, at: &M::Frozen, y: State) -> f64 {
+        (self.y / jacobian_radius(self.model, at, y)).min(self.model.step_limit(t, at, y))
+    }
+}
+
+/// Solves the 6×6 system `k x = r` for three right-hand sides by Gaussian elimination with
+/// partial pivoting; `None` if `k` is singular.
+fn solve6(mut k: [[f64; 6]; 6], mut r: [[f64; 3]; 6]) -> Option<[[f64; 3]; 6]> {
+    for col in 0..6 {
+        let p = (col..6).max_by(|&a, &b| k[a][col].abs().total_cmp(&k[b][col].abs()))?;
+        if k[p][col] == 0.0 || !k[p][col].is_finite() {
+            return None;
+        }
+        k.swap(col, p);
+        r.swap(col, p);
+        for row in col + 1..6 {
+            let f = k[row][col] / k[col][col];
+            if f != 0.0 {
+                for c in col..6 {
+                    k[row][c] -= f * k[col][c];
+                }
+                for c in 0..3 {
+                    r[row][c] -= f * r[col][c];
+                }
+            }
+        }
+    }
+    for col in (0..6).rev() {
+        for c in 0..3 {
+            let mut v = r[col][c];
+            for j in col + 1..6 {
+                v -= k[col][j] * r[j][c];
+            }
+            r[col][c] = v / k[col][col];
+        }
+    }
+    Some(r)
+}
+
+/// Integrates Φ and W on every accepted step (module doc) and the orbit's moments.
+struct Variational<'a, M: OdeModel> {
+    model: &'a M,
+    inv_omega: f64,
+    phi: Mat2,
+    w: State,
+    moments: Moments,
+    singular: bool,
+}
+
+impl<M: OdeModel> StepObserver for Variational<'_, M> {
+    fn accepted<D: DenseStep>(&mut self, d: &D) {
+        self.moments.add(d);
+        let (t0, h) = (d.t_old(), d.t_new() - d.t_old());
+        let mut jac = [[[0.0; 2]; 2]; 3];
+        let mut f = [[0.0; 2]; 3];
+        for i in 0..3 {
+            let t = t0 + C[i] * h;
+            let at = self.model.freeze(t);
+            let y = d.eval(t);
+            jac[i] = self.model.jacobian(&at, y);
+            f[i] = self.model.rhs(&at, y);
+        }
+        // K = I − h (A ⊗ I) diag(J_j); right-hand sides h (A ⊗ I) [J_j e_0, J_j e_1, −f_j/Ω].
+        let mut k = [[0.0; 6]; 6];
+        let mut r = [[0.0; 3]; 6];
+        for i in 0..3 {
+            for a in 0..2 {
+                let row = 2 * i + a;
+                k[row][row] = 1.0;
+                for j in 0..3 {
+                    let ha = h * A[i][j];
+                    for b in 0..2 {
+                        k[row][2 * j + b] -= ha * jac[j][a][b];
+                        r[row][b] += ha * jac[j][a][b];
+                    }
+                    r[row][2] -= ha * f[j][a] * self.inv_omega;
+                }
+            }
+        }
+        let Some(z) = solve6(k, r) else {
+            self.singular = true;
+            return;
+        };
+        // Step propagator S = I + ΔZ₃ (rows 4, 5) and forcing q.
+        let s = [[1.0 + z[4][0], z[4][1]], [z[5][0], 1.0 + z[5][1]]];
+        let q = [z[4][2], z[5][2]];
+        self.phi = mul(s, self.phi);
+        self.w = [
+            s[0][0] * self.w[0] + s[0][1] * self.w[1] + q[0],
+            s[1][0] * self.w[0] + s[1][1] * self.w[1] + q[1],
+        ];
+    }
+}
+
+/// 2×2 product.
+pub(crate) fn mul(a: Mat2, b: Mat2) -> Mat2 {
+    [
+        [
+            a[0][0] * b[0][0] + a[0][1] * b[1][0],
+            a[0][0] * b[0][1] + a[0][1] * b[1][1],
+        ],
+        [
+            a[1][0] * b[0][0] + a[1][1] * b[1][0],
+            a[1][0] * b[0][1] + a[1][1] * b[1][1],
+        ],
+    ]
+}
+
+/// Pⁿ at one start and its derivatives.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PeriodMap {
+    /// The section points x₀ (the start), x₁ = P(x₀), …, xₙ = Pⁿ(x₀).
+    pub iterates: Vec<State>,
+    /// M = ∂Pⁿ/∂x.
+    pub monodromy: Mat2,
+    /// ∂Pⁿ/∂Ω at fixed phase.
+    pub d_omega: State,
+    /// RMS, max, min and mean of x̄ over the n periods.
+    pub rms: f64,
+    pub max: f64,
+    pub min: f64,
+    pub mean: f64,
+    /// Accepted integration steps.
+    pub steps: u64,
+}
+
+impl PeriodMap {
+    /// Pⁿ(x₀).
+    pub fn end(&self) -> State {
+        self.iterates[self.iterates.len() - 1]
+    }
+
+    /// Pⁿ(x₀) − x₀.
+    pub fn residual(&self) -> State {
+        let (a, b) = (self.iterates[0], self.end());
+        [b[0] - a[0], b[1] - a[1]]
+    }
+}
+
+/// Why a map evaluation or a Newton iteration failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ShootingError {
+    #[error("integration failed at Ω = {omega:.6}: {source}")]
+    Integration {
+        omega: f64,
+        #[source]
+        source: IntegrationError,
+    },
+    #[error("the variational equations are singular on a step at Ω = {omega:.6}")]
+    SingularStep { omega: f64 },
+    #[error(
+        "Newton's method did not converge at Ω = {omega:.6} in {iterations} iterations \
+         (last step {step:.2e}, tolerance {tol:.1e})"
+    )]
+    NoConvergence {
+        omega: f64,
+        iterations: u32,
+        step: f64,
+        tol: f64,
+    },
+    #[error("Newton's method met a singular matrix at Ω = {omega:.6}")]
+    SingularNewton { omega: f64 },
+    #[error(
+        "no period-doubled orbit near the period doubling at Ω = {omega:.6}: the corrector \
+         returned to the orbit of the undoubled period"
+    )]
+    NoDoubledOrbit { omega: f64 },
+}
+
+/// Pⁿ of `model` (frequency ratio `omega`) from `x0` with its derivatives (module doc).
+pub fn period_map<M: OdeModel>(
+    model: &M,
+    omega: f64,
+    n: u32,
+    x0: State,
+    settings: &IntegratorSettings,
+) -> Result<PeriodMap, ShootingError> {
+    let fail = |source| ShootingError::Integration { omega, source };
+    let period = TAU / omega;
+    // The oscillation frequency scale from the start: ω at x₀ (at least 1, the mean mesh).
+    let scale = jacobian_radius(model, &model.freeze(0.0), x0).max(1.0);
+    let model = &Resolved {
+        model,
+        y: max_oscillation_step(scale, period * n as f64),
+    };
+    let mut integ = Radau5::new(settings, 0.0, x0).map_err(fail)?;
+    let mut v = Variational {
+        model,
+        inv_omega: 1.0 / omega,
+        phi: [[1.0, 0.0], [0.0, 1.0]],
+        w: [0.0, 0.0],
+        moments: Moments::new(x0[0]),
+        singular: false,
+    };
+    let mut iterates = Vec::with_capacity(n as usize + 1);
+    iterates.push(x0);
+    for _ in 0..n {
+        integ.advance_to(model, period, &mut v).map_err(fail)?;
+        integ.set_time(0.0);
+        iterates.push(integ.state());
+    }
+    if v.singular {
+        return Err(ShootingError::SingularStep { omega });
+    }
+    PROBE_STEPS.fetch_add(integ.stats().steps, std::sync::atomic::Ordering::Relaxed);
+    PROBE_BUCKETS[((omega * 10.0) as usize).min(29)].fetch_add(integ.stats().steps, std::sync::atomic::Ordering::Relaxed);
+    PROBE_EVALS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    Ok(PeriodMap {
+        iterates,
+        monodromy: v.phi,
+        d_omega: v.w,
+        rms: v.moments.rms(),
+        max: v.moments.max(),
+        min: v.moments.min(),
+        mean: v.moments.mean(),
+        steps: integ.stats().steps,
+    })
+}
+
+/// A periodic orbit of period n forcing periods at frequency ratio Ω: its section point at
+/// phase 0 and the map there.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Orbit {
+    pub omega: f64,
+    pub period: u32,
+    pub map: PeriodMap,
+}
+
+impl Orbit {
+    /// The section point x₀.
+    pub fn point(&self) -> State {
+        self.map.iterates[0]
+    }
+}
+
+/// Solves the 2×2 system a x = b; `None` when singular.
+pub(crate) fn solve2(a: Mat2, b: State) -> Option<State> {
+    let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+    let x = [
+        (a[1][1] * b[0] - a[0][1] * b[1]) / det,
+        (-a[1][0] * b[0] + a[0][0] * b[1]) / det,
+    ];
+    (det != 0.0 && x[0].is_finite() && x[1].is_finite()).then_some(x)
+}
+
+/// Newton's method on Pⁿ(x) − x = 0 at fixed Ω from `x0` (module doc): converged when the
+/// Newton step is at most `tol` (max norm), within `max_iterations` evaluations.
+pub fn refine<S: ForcedSystem>(
+    system: &S,
+    omega: f64,
+    n: u32,
+    x0: State,
+    settings: &IntegratorSettings,
+    tol: f64,
+    max_iterations: u32,
+) -> Result<Orbit, ShootingError> {
+    let model = system.at_ratio(omega);
+    let mut x = x0;
+    let mut step = f64::INFINITY;
+    for _ in 0..max_iterations {
+        let map = period_map(&model, omega, n, x, settings)?;
+        let m = map.monodromy;
+        let r = map.residual();
+        let a = [[m[0][0] - 1.0, m[0][1]], [m[1][0], m[1][1] - 1.0]];
+        let dx = solve2(a, [-r[0], -r[1]]).ok_or(ShootingError::SingularNewton { omega })?;
+        step = dx[0].abs().max(dx[1].abs());
+        if step <= tol {
+            return Ok(Orbit {
+                omega,
+                period: n,
+                map,
+            });
+        }
+        x = [x[0] + dx[0], x[1] + dx[1]];
+    }
+    Err(ShootingError::NoConvergence {
+        omega,
+        iterations: max_iterations,
+        step,
+        tol,
+    })
+}
+
+pub static PROBE_STEPS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+pub static PROBE_EVALS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+pub static PROBE_BUCKETS: [std::sync::atomic::AtomicU64; 30] = [const { std::sync::atomic::AtomicU64::new(0) }; 30];
