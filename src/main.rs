@@ -78,6 +78,23 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Frequency response of a case at a load: every branch of periodic orbits (shooting and
+    /// pseudo-arclength continuation in speed), Floquet multipliers, stability, folds and
+    /// period doublings.
+    Frf {
+        #[command(flatten)]
+        target: Target,
+        /// Also the orbits of every computed branch at these speeds (rpm, comma-separated),
+        /// refined by Newton at exactly that speed.
+        #[arg(long, value_delimiter = ',')]
+        at: Option<Vec<f64>>,
+        /// Number of speeds of the seeding sweeps (default: the study's).
+        #[arg(long)]
+        speeds: Option<usize>,
+        /// Print JSON (the default and only format).
+        #[arg(long)]
+        json: bool,
+    },
     /// Compare two result archives (folders with results.json, or the files) number by
     /// number; exit 0 when all agree, 1 when some differ, 2 on bad input.
     Diff {
@@ -203,6 +220,16 @@ fn dispatch(command: Command) -> spurlab::Result<u8> {
             options.speeds = speeds;
             options.continuation = continuation;
             print_json(&spurlab::cli::sweep(&study, &options)?);
+        }
+        Command::Frf {
+            target,
+            at,
+            speeds,
+            json: _,
+        } => {
+            let (study, mut options) = analysis(target);
+            options.speeds = speeds;
+            print_json(&spurlab::cli::frf(&study, &options, &at.unwrap_or_default())?);
         }
         Command::Diff {
             old,

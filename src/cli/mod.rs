@@ -132,6 +132,9 @@ pub fn describe(study: &Study) -> String {
             ObjectiveKind::StePeakToPeak => "STE peak-to-peak".to_string(),
             ObjectiveKind::SteHarmonicMean => format!("mean of {} STE harmonics", o.harmonics),
             ObjectiveKind::DteRmsMean => "speed-averaged DTE RMS".to_string(),
+            ObjectiveKind::DteRmsWorstStable => {
+                "speed-averaged largest DTE RMS of the stable responses".to_string()
+            }
         };
         out += &format!("  {}: {kind}, mean over {}\n", o.name, loads.join(", "));
     }
@@ -184,11 +187,12 @@ pub fn describe(study: &Study) -> String {
             }
         };
         out += &format!(
-            "  {}: {}; {what}; loads {}{}{}\n",
+            "  {}: {}; {what}; loads {}{}{}{}\n",
             c.name,
             c.title,
             loads.join(", "),
             if c.sweep { "; sweep" } else { "" },
+            if c.frf { "; frequency response" } else { "" },
             if c.monte_carlo { "; Monte-Carlo" } else { "" }
         );
     }
@@ -315,5 +319,43 @@ pub fn sweep(path: &Path, o: &AnalysisOptions) -> Result<crate::dynamics::Sweep>
         engine
             .sweep(&ste, &study.dynamics.sweep)
             .map_err(|e| stage_error("dynamics", e))
+    })
+}
+
+/// What `spurlab frf` prints: the model (as `spurlab sweep` prints it) and its frequency
+/// response.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct FrfReport {
+    pub model: crate::dynamics::GearMesh,
+    #[serde(flatten)]
+    pub frf: crate::dynamics::continuation::Frf,
+}
+
+/// `spurlab frf`: the frequency response of a case at a load (every branch of periodic orbits,
+/// their stability and bifurcations), seeded by the study's perturbed-start and up/down sweeps,
+/// with the orbits at the speeds `at` (rpm, within the study's speed range).
+pub fn frf(path: &Path, o: &AnalysisOptions, at: &[f64]) -> Result<FrfReport> {
+    let (study, relief, torque) = analysis_inputs(path, o)?;
+    let sw = study.dynamics.sweep;
+    if let Some(bad) = at
+        .iter()
+        .find(|r| !(r.is_finite() && **r >= sw.rpm_min && **r <= sw.rpm_max))
+    {
+        return Err(Error::Usage(format!(
+            "--at {bad}: outside the study's speed range {}–{} rpm (dynamics.sweep)",
+            sw.rpm_min, sw.rpm_max
+        )));
+    }
+    with_engine(&study, o.cache.clone(), |engine| {
+        let ste = engine
+            .ste(&relief, torque)
+            .map_err(|e| stage_error("contact", e))?;
+        let model = engine
+            .mesh(&ste, Vec::new())
+            .map_err(|e| stage_error("dynamics", e))?;
+        let frf = engine
+            .frf(&ste, &study.dynamics.frf, &sw, &[], at)
+            .map_err(|e| stage_error("dynamics", e))?;
+        Ok(FrfReport { model, frf })
     })
 }

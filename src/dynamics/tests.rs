@@ -117,27 +117,6 @@ fn radau5_solves_van_der_pol_mu_1000_to_the_test_set_reference() {
     assert!(i.stats().steps < 3000, "{:?}", i.stats());
 }
 
-/// A mesh with constant stiffness (no k̄_j), T̄ = 10 so that the teeth never separate
-/// (x̄ − ē − 1 ≫ 1/λb, F₁ = x̄ − ē − 1 exactly, F₂ = 0 exactly) and a harmonic error ē:
-/// x̄'' + 2ζx̄' + x̄ = 1 + T̄ + ē₁cos(Ωτ − θ), the forced linear oscillator.
-fn linear_limit_mesh() -> GearMesh {
-    GearMesh {
-        zeta: 0.01,
-        lambda_b: 1.6e4,
-        t_bar: 10.0,
-        backside_phase: 1.594232,
-        k_bar: vec![],
-        e_bar: vec![Harmonic {
-            order: 1,
-            amplitude: 0.05,
-            phase: 0.3,
-        }],
-        omega_n: 1.0,
-        backlash: 1.0,
-        pinion_teeth: 1,
-    }
-}
-
 #[test]
 fn linear_limit_amplitude_matches_the_forced_sdof_within_0_1_percent() {
     let mesh = linear_limit_mesh();

@@ -339,11 +339,55 @@ fn analyse_loads(
             reference_ste,
             sweep,
             continuation,
+            frf: None,
         });
         stage.inc(1);
     }
     stage.finish();
+    if case.frf {
+        frequency_responses(engine, case, &mut out, progress)?;
+    }
     Ok(out)
+}
+
+/// The frequency response at each load of `case`, the loads in parallel (collected in order),
+/// seeded by the load's sweeps. A numerical failure stays inside the response (its
+/// `failures`); only invalid settings stop the run.
+fn frequency_responses(
+    engine: &Engine,
+    case: &Case,
+    loads: &mut [LoadResult],
+    progress: &Progress,
+) -> Result<()> {
+    use rayon::prelude::*;
+    let study = engine.study;
+    let stage = progress.stage(format!("frequency response {}", case.name), loads.len() as u64);
+    let frfs: Vec<std::result::Result<_, String>> = loads
+        .par_iter()
+        .map(|l| {
+            let given: Vec<&crate::dynamics::Sweep> =
+                l.sweep.iter().chain(l.continuation.iter()).collect();
+            let r = engine.frf(
+                &l.ste,
+                &study.dynamics.frf,
+                &study.dynamics.sweep,
+                &given,
+                &[],
+            );
+            stage.inc(1);
+            r
+        })
+        .collect();
+    stage.finish();
+    for (l, f) in loads.iter_mut().zip(frfs) {
+        l.frf = Some(f.map_err(|e| {
+            stage_error(
+                "dynamics",
+                format!("case {}, load {} (frequency response): {e}", case.name, l.name),
+            )
+        })?);
+    }
+    Ok(())
 }
 
 /// The Monte-Carlo of `relief` at `load`, against the unmodified case's sweep at that load.

@@ -7,7 +7,10 @@ use std::sync::Arc;
 use crate::contact::{
     ContactOptions, FeLocalContact, FlankProfile, SteEvaluator, SteObjectives, SteResult,
 };
-use crate::dynamics::{GearMesh, Harmonic, MeshParameters, Sweep, SweepSettings, sweep};
+use crate::dynamics::continuation::{Frf, FrfSettings, gear_frf, worst_stable_mean};
+use crate::dynamics::{
+    GearMesh, Harmonic, Initial, MeshParameters, PERTURBED_START, Sweep, SweepSettings, sweep,
+};
 use crate::fe::GearCompliance;
 use crate::gear::Relief;
 use crate::study::{Objective, ObjectiveKind, Study};
@@ -67,6 +70,46 @@ impl<'a> Engine<'a> {
         sweep(&mesh, settings).map_err(|e| e.to_string())
     }
 
+    /// The frequency response of the design and torque of `ste` with `settings`, seeded by the
+    /// perturbed-start and the up/down continuation sweeps of `base`'s speeds and tolerances:
+    /// those of `given` whose settings match are reused, the others are run here. With the
+    /// orbits at the speeds `at_rpm`.
+    pub fn frf(
+        &self,
+        ste: &SteResult,
+        settings: &FrfSettings,
+        base: &SweepSettings,
+        given: &[&Sweep],
+        at_rpm: &[f64],
+    ) -> Result<Frf, String> {
+        let perturbed = match base.initial {
+            Initial::Perturbed { .. } => *base,
+            Initial::Continuation => SweepSettings {
+                initial: PERTURBED_START,
+                ..*base
+            },
+        };
+        let continuation = SweepSettings {
+            initial: Initial::Continuation,
+            ..*base
+        };
+        let mut owned = Vec::new();
+        for s in [perturbed, continuation] {
+            if !given.iter().any(|g| g.settings == s) {
+                owned.push(self.sweep(ste, &s)?);
+            }
+        }
+        let mut seeds: Vec<&Sweep> = given
+            .iter()
+            .copied()
+            .filter(|g| g.settings == perturbed || g.settings == continuation)
+            .collect();
+        seeds.extend(owned.iter());
+        seeds.sort_by_key(|s| matches!(s.settings.initial, Initial::Continuation));
+        let mesh = self.mesh(ste, Vec::new())?;
+        gear_frf(&mesh, settings, &seeds, at_rpm).map_err(|e| e.to_string())
+    }
+
     /// The value of `objective` for `relief`: STE measures in µm, DTE RMS in units of b (x̄),
     /// each the mean over the objective's loads.
     pub fn objective(&self, objective: &Objective, relief: &[Relief; 2]) -> Result<f64, String> {
@@ -96,6 +139,19 @@ impl<'a> Engine<'a> {
                     let ste = self.ste(relief, torque)?;
                     let sw = self.sweep(&ste, &objective.sweep)?;
                     total += sw.mean_rms().map_err(|e| e.to_string())?;
+                }
+                Ok(total / n)
+            }
+            ObjectiveKind::DteRmsWorstStable => {
+                let mut total = 0.0;
+                for &torque in &torques {
+                    let ste = self.ste(relief, torque)?;
+                    let sw = self.sweep(&ste, &objective.sweep)?;
+                    sw.mean_rms().map_err(|e| e.to_string())?;
+                    let mesh = self.mesh(&ste, Vec::new())?;
+                    let frf =
+                        gear_frf(&mesh, &objective.frf, &[&sw], &[]).map_err(|e| e.to_string())?;
+                    total += worst_stable_mean(&frf, &[&sw]);
                 }
                 Ok(total / n)
             }

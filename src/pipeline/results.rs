@@ -7,6 +7,7 @@ use serde::Serialize;
 
 use crate::contact::SteResult;
 use crate::dynamics::Sweep;
+use crate::dynamics::continuation::Frf;
 use crate::fe::ComplianceModel;
 use crate::gear::{PairSummary, Relief};
 use crate::optimize::Generation;
@@ -74,6 +75,10 @@ pub struct LoadResult {
     /// The same sweep by continuation, up and down (when the case asks for it).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub continuation: Option<Sweep>,
+    /// The frequency response: branches of periodic orbits, stability, bifurcations (when the
+    /// case asks for it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub frf: Option<Frf>,
 }
 
 /// One optimizer's run on a case.

@@ -197,6 +197,8 @@ pub struct DynamicsSettings {
     /// λ of eq. (5), 1/m.
     pub lambda: f64,
     pub sweep: crate::dynamics::SweepSettings,
+    /// The frequency response of the cases that ask for one.
+    pub frf: crate::dynamics::continuation::FrfSettings,
 }
 
 /// What an objective measures.
@@ -210,8 +212,12 @@ pub struct Objective {
     pub kind: ObjectiveKind,
     pub loads: Vec<usize>,
     pub harmonics: usize,
-    /// The sweep behind `dte_rms_mean`: `dynamics.sweep` with the objective's changes.
+    /// The sweep behind `dte_rms_mean` and `dte_rms_worst_stable`: `dynamics.sweep` with the
+    /// objective's changes.
     pub sweep: crate::dynamics::SweepSettings,
+    /// The frequency response behind `dte_rms_worst_stable`: `dynamics.frf` with the
+    /// objective's changes.
+    pub frf: crate::dynamics::continuation::FrfSettings,
 }
 
 /// A named optimizer configuration.
@@ -280,6 +286,8 @@ pub struct Case {
     pub loads: Vec<usize>,
     pub sweep: bool,
     pub continuation: bool,
+    /// The frequency response at each load.
+    pub frf: bool,
     pub monte_carlo: bool,
 }
 

@@ -302,6 +302,10 @@ pub struct RawDynamics {
     /// defaults apply to omitted keys.
     #[serde(default)]
     pub sweep: crate::dynamics::SweepSettings,
+    /// The frequency response of the cases with `frf: true`:
+    /// [`crate::dynamics::continuation::FrfSettings`], whose defaults apply to omitted keys.
+    #[serde(default)]
+    pub frf: crate::dynamics::continuation::FrfSettings,
 }
 
 /// What an objective measures.
@@ -314,6 +318,9 @@ pub enum RawObjectiveKind {
     SteHarmonicMean,
     /// DTE RMS averaged over the sweep.
     DteRmsMean,
+    /// The largest RMS among the stable responses at each speed (the frequency response's
+    /// stable orbits and the sweep's attractors), averaged over the sweep's speeds.
+    DteRmsWorstStable,
 }
 
 /// A named objective: a measure, averaged over loads.
@@ -326,10 +333,14 @@ pub struct RawObjective {
     /// Harmonics for `ste_harmonic_mean`. Default 7.
     #[serde(default)]
     pub harmonics: Option<usize>,
-    /// For `dte_rms_mean`: keys of `dynamics.sweep` to change for this objective (e.g. fewer
-    /// speeds for an optimizer); the rest is `dynamics.sweep`.
+    /// For `dte_rms_mean` and `dte_rms_worst_stable`: keys of `dynamics.sweep` to change for
+    /// this objective (e.g. fewer speeds for an optimizer); the rest is `dynamics.sweep`.
     #[serde(default)]
     pub sweep: Option<serde_yaml::Mapping>,
+    /// For `dte_rms_worst_stable`: keys of `dynamics.frf` to change for this objective (a
+    /// coarser frequency response); the rest is `dynamics.frf`.
+    #[serde(default)]
+    pub frf: Option<serde_yaml::Mapping>,
     /// Description for reports.
     #[serde(default)]
     pub title: Option<String>,
@@ -420,6 +431,10 @@ pub struct RawCase {
     /// Also sweep up and down by continuation at those loads (shows the jumps). Default false.
     #[serde(default)]
     pub continuation: bool,
+    /// The frequency response at those loads: every branch of periodic orbits with its
+    /// stability and bifurcations (`dynamics.frf`). Default false.
+    #[serde(default)]
+    pub frf: bool,
     /// Monte-Carlo of manufacturing errors on this case's profile.
     #[serde(default)]
     pub monte_carlo: bool,

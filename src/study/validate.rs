@@ -48,7 +48,7 @@ pub fn from_raw(raw: &RawStudy) -> Result<Study> {
     let ste = ste(&raw.ste)?;
     let dynamics = dynamics(&raw.dynamics)?;
     let max_harmonics = (ste.positions - 1) / 2;
-    let objectives = objectives(&raw.objectives, &loads, max_harmonics, &dynamics.sweep)?;
+    let objectives = objectives(&raw.objectives, &loads, max_harmonics, &dynamics)?;
     let optimizers = optimizers(&raw.optimizers)?;
     let tolerance = raw
         .tolerance
@@ -338,6 +338,35 @@ fn sweep_settings(
     Ok(settings)
 }
 
+fn frf_settings(
+    settings: crate::dynamics::continuation::FrfSettings,
+    field: &str,
+) -> Result<crate::dynamics::continuation::FrfSettings> {
+    settings.validate().map_err(|e| match e {
+        crate::dynamics::DynamicsError::InvalidSettings { field: f, reason } => {
+            StudyError::invalid(format!("{field}.{f}"), reason)
+        }
+        other => StudyError::invalid(field, other.to_string()),
+    })?;
+    Ok(settings)
+}
+
+/// `base` with the keys of `changes` replaced.
+fn patched_frf(
+    base: &crate::dynamics::continuation::FrfSettings,
+    changes: &serde_yaml::Mapping,
+    field: &str,
+) -> Result<crate::dynamics::continuation::FrfSettings> {
+    let mut value = serde_yaml::to_value(base).expect("frf settings serialize");
+    let map = value.as_mapping_mut().expect("settings are a mapping");
+    for (k, v) in changes {
+        map.insert(k.clone(), v.clone());
+    }
+    let settings =
+        serde_yaml::from_value(value).map_err(|e| StudyError::invalid(field, e.to_string()))?;
+    frf_settings(settings, field)
+}
+
 fn dynamics(raw: &RawDynamics) -> Result<DynamicsSettings> {
     check(
         raw.damping_ratio > 0.0 && raw.damping_ratio < 1.0,
@@ -349,6 +378,7 @@ fn dynamics(raw: &RawDynamics) -> Result<DynamicsSettings> {
         damping_ratio: raw.damping_ratio,
         lambda: raw.lambda_per_m,
         sweep: sweep_settings(raw.sweep, "dynamics.sweep")?,
+        frf: frf_settings(raw.frf, "dynamics.frf")?,
     })
 }
 
@@ -397,8 +427,9 @@ fn objectives(
     raw: &BTreeMap<String, RawObjective>,
     loads: &[Load],
     max_harmonics: usize,
-    sweep: &crate::dynamics::SweepSettings,
+    dynamics: &DynamicsSettings,
 ) -> Result<BTreeMap<String, Objective>> {
+    let sweep = &dynamics.sweep;
     raw.iter()
         .map(|(name, o)| {
             let f = |k: &str| format!("objectives.{name}.{k}");
@@ -419,20 +450,36 @@ fn objectives(
                     ),
                 )?;
             }
+            let dynamic = matches!(
+                o.kind,
+                RawObjectiveKind::DteRmsMean | RawObjectiveKind::DteRmsWorstStable
+            );
             check(
-                o.sweep.is_none() || o.kind == RawObjectiveKind::DteRmsMean,
+                o.sweep.is_none() || dynamic,
                 f("sweep"),
-                "only `dte_rms_mean` takes a sweep",
+                "only `dte_rms_mean` and `dte_rms_worst_stable` take a sweep",
+            )?;
+            check(
+                o.frf.is_none() || o.kind == RawObjectiveKind::DteRmsWorstStable,
+                f("frf"),
+                "only `dte_rms_worst_stable` takes a frequency response",
             )?;
             let sweep = match &o.sweep {
                 Some(changes) => patched_sweep(sweep, changes, &f("sweep"))?,
                 None => *sweep,
+            };
+            let frf = match &o.frf {
+                Some(changes) => patched_frf(&dynamics.frf, changes, &f("frf"))?,
+                None => dynamics.frf,
             };
             let title = o.title.clone().unwrap_or_else(|| {
                 match o.kind {
                     RawObjectiveKind::StePeakToPeak => "STE peak-to-peak",
                     RawObjectiveKind::SteHarmonicMean => "mean STE harmonic amplitude",
                     RawObjectiveKind::DteRmsMean => "speed-averaged DTE RMS",
+                    RawObjectiveKind::DteRmsWorstStable => {
+                        "speed-averaged largest DTE RMS of the stable responses"
+                    }
                 }
                 .to_string()
             });
@@ -445,6 +492,7 @@ fn objectives(
                     loads: load_indices(&o.loads, loads, &f("loads"))?,
                     harmonics,
                     sweep,
+                    frf,
                 },
             ))
         })
@@ -619,6 +667,7 @@ fn cases(
             loads: load_indices(&c.loads, loads, &f("loads"))?,
             sweep: c.sweep,
             continuation: c.continuation,
+            frf: c.frf,
             monte_carlo: c.monte_carlo,
         });
     }

@@ -27,7 +27,7 @@
 //! exactly), where the branch closes on its start or on a shifted copy of it (an isola, or a
 //! loop), where a period-n orbit collapses onto one of a divisor period (the far end of a
 //! period-doubled branch), where it runs onto a branch computed before, where the orbit leaves
-//! the model's range ([`FrfSettings::max_abs_x_bar`]), at the point cap, or at a failure.
+//! the model's range ([`FrfSettings::max_amplitude`]), at the point cap, or at a failure.
 
 use super::bifurcation::{self, Event};
 use crate::dynamics::ode::State;
@@ -129,7 +129,6 @@ pub(crate) fn correct<S: ForcedSystem>(
     sigma: f64,
     s: &FrfSettings,
 ) -> Result<(Orbit, u32), ShootingError> {
-    let integrator = s.integrator();
     let predictor = axpy(sigma, t, from);
     let mut u = predictor;
     let mut step = f64::INFINITY;
@@ -143,8 +142,8 @@ pub(crate) fn correct<S: ForcedSystem>(
                 tol: s.newton_tol,
             });
         }
-        let model = system.at_ratio(omega);
-        let map = period_map(&model, omega, period, [u[0], u[1]], &integrator)?;
+        let model = system.at_ratio(omega, s);
+        let map = period_map(&model, omega, period, [u[0], u[1]], s)?;
         let (m, w, r) = (map.monodromy, map.d_omega, map.residual());
         let jac = [
             [m[0][0] - 1.0, m[0][1], w[0] / OMEGA_WEIGHT],
@@ -183,7 +182,7 @@ pub(crate) enum End {
     Collapsed { period: u32, omega: f64 },
     /// The branch ran onto an already computed branch (index) at Ω.
     Joined { branch: usize, omega: f64 },
-    /// An orbit reached |x̄| > [`FrfSettings::max_abs_x_bar`] at Ω.
+    /// An orbit's amplitude exceeded [`FrfSettings::max_amplitude`] at Ω.
     Amplitude(f64),
     /// Too many points.
     PointCap,
@@ -211,15 +210,7 @@ fn at_bound<S: ForcedSystem>(
     let (ua, ub) = (a.u(), unknowns(b.point(), b.omega));
     let f = (bound - a.orbit.omega) / (b.omega - a.orbit.omega);
     let x = [ua[0] + f * (ub[0] - ua[0]), ua[1] + f * (ub[1] - ua[1])];
-    refine(
-        system,
-        bound,
-        period,
-        x,
-        &s.integrator(),
-        s.newton_tol,
-        s.newton_iterations,
-    )
+    refine(system, bound, period, x, s)
     .ok()
 }
 
@@ -333,7 +324,7 @@ pub(crate) fn follow<S: ForcedSystem>(
         travelled += seg;
         points.push(new);
         let last = points.last().expect("just pushed");
-        if last.orbit.map.max.max(-last.orbit.map.min) > s.max_abs_x_bar {
+        if 0.5 * (last.orbit.map.max - last.orbit.map.min) > s.max_amplitude {
             break End::Amplitude(last.orbit.omega);
         }
         // Collapse onto a divisor period.

@@ -9,7 +9,7 @@
 //! **Location.** The test function is a function of the arclength σ ∈ (0, Δs) of the step:
 //! each evaluation solves the corrector from u_k along the step's tangent at σ, and the
 //! Illinois variant of regula falsi (a secant that keeps the bracket) shrinks the bracket
-//! until it is below 10⁻⁸ or |ψ| < 10⁻¹⁰ (Seydel 5.1–5.3, "indirect methods").
+//! until it is below 10⁻⁶ (10⁻⁷ in Ω) or |ψ| < 10⁻⁹ (Seydel 5.1–5.3, "indirect methods").
 //!
 //! **Branch switching at period doubling.** At a period-doubling point (x*, Ω*) of a period-n
 //! branch, M has the multiplier −1 with eigenvector φ. The period-2n orbits bifurcate along φ
@@ -75,6 +75,7 @@ fn locate<S: ForcedSystem>(
     let mut side = 0i8;
     for _ in 0..30 {
         let c = (fa * b - fb * a) / (fa - fb);
+        super::shooting::PROBE_LOCATE.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let Ok((orbit, _)) = correct(system, from.orbit.period, from.u(), t, c, s) else {
             break;
         };
@@ -82,7 +83,7 @@ fn locate<S: ForcedSystem>(
             break;
         };
         best = (c, orbit);
-        if fc.abs() < 1e-10 || (b - a).abs() < 1e-8 {
+        if fc.abs() < 1e-9 || (b - a).abs() < 1e-6 {
             break;
         }
         if fc * fb > 0.0 {

@@ -5,16 +5,17 @@
 //! 1. the linear-regime orbit at the lowest speed: Newton from the rest state
 //!    ([`ForcedSystem::rest_state`], the static deflection), period 1;
 //! 2. at every period-doubling point of a computed branch, the doubled branch
-//!    ([`super::bifurcation`]), while its period is at most [`FrfSettings::max_period`];
+//!    ([`super::bifurcation`]), while its period is at most [`FrfSettings::max_switch_period`];
 //! 3. every periodic attractor that a sweep reached ([`Seed`], from [`seeds_of`]: the perturbed
 //!    start and the up and down continuation), in sweep order, unless a computed branch of its
 //!    period already passes through it; each new branch is again followed by its switches.
 //!
 //! A start is "on a computed branch" when the branch's section point (any of its n iterates,
 //! linearly interpolated in Ω between two computed points) is within 10⁻³ of it (max norm);
-//! between 10⁻³ and 0.05 the branch point is solved at that Ω by Newton and compared within
-//! 10⁻⁶. Every new branch is followed both ways from its start (a doubled branch only away
-//! from its parent) and ends where it runs onto a branch computed before it.
+//! between 10⁻³ and 0.05 (or half the segment's length, if longer) the branch point is solved
+//! at that Ω by Newton and compared within 10⁻⁶ (or 10 Newton tolerances). Every new branch is
+//! followed both ways from its start (a doubled branch only away from its parent) and ends
+//! where it runs onto a branch computed before it, by the same test.
 //!
 //! **Orbits at a speed** ([`frequency_response`]'s `at`): every crossing of a computed branch with
 //! the speed, solved by Newton at exactly that speed from the interpolated point; repeats (the
@@ -36,7 +37,7 @@ use super::floquet::{is_stable, liouville_error, multipliers};
 use super::settings::FrfSettings;
 use super::shooting::{ForcedSystem, Orbit, refine};
 use crate::dynamics::ode::State;
-use crate::dynamics::{DynamicsError, Initial, Sweep};
+use crate::dynamics::{DynamicsError, GearMesh, Initial, Sweep};
 
 /// Where a branch started.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -132,7 +133,7 @@ pub enum EndKind {
     Collapsed,
     /// It ran onto another computed branch.
     Joined,
-    /// An orbit left the model's range, |x̄| > `max_abs_x_bar`.
+    /// An orbit left the model's range: its amplitude exceeded `max_amplitude`.
     Amplitude,
     /// The point cap.
     PointCap,
@@ -279,9 +280,9 @@ impl<S: ForcedSystem> Builder<'_, S> {
     }
 
     /// The computed branch of `period` nearest to x at Ω: (branch, distance, interpolated
-    /// point).
-    fn nearest(&self, period: u32, omega: f64, x: State) -> Option<(usize, f64, State)> {
-        let mut best: Option<(usize, f64, State)> = None;
+    /// point, length of the segment interpolated on).
+    fn nearest(&self, period: u32, omega: f64, x: State) -> Option<(usize, f64, State, f64)> {
+        let mut best: Option<(usize, f64, State, f64)> = None;
         for (bi, b) in self.branches.iter().enumerate() {
             if b.period != period {
                 continue;
@@ -301,8 +302,8 @@ impl<S: ForcedSystem> Builder<'_, S> {
                     let (a, c) = (p.map.iterates[k], q.map.iterates[k]);
                     let y = [a[0] + f * (c[0] - a[0]), a[1] + f * (c[1] - a[1])];
                     let d = max_dist(y, x);
-                    if best.is_none_or(|(_, bd, _)| d < bd) {
-                        best = Some((bi, d, y));
+                    if best.is_none_or(|(_, bd, _, _)| d < bd) {
+                        best = Some((bi, d, y, max_dist(a, c)));
                     }
                 }
             }
@@ -312,11 +313,12 @@ impl<S: ForcedSystem> Builder<'_, S> {
 
     /// The branch an orbit lies on, if any (module doc).
     fn on_branch(&self, orbit: &Orbit) -> Option<usize> {
-        let (b, d, y) = self.nearest(orbit.period, orbit.omega, orbit.point())?;
+        let (b, d, y, segment) = self.nearest(orbit.period, orbit.omega, orbit.point())?;
         if d <= NEAR {
             return Some(b);
         }
-        if d > FAR {
+        // Linear interpolation on a long segment may miss its curve by a part of its length.
+        if d > FAR.max(0.5 * segment) {
             return None;
         }
         let other = refine(
@@ -324,9 +326,7 @@ impl<S: ForcedSystem> Builder<'_, S> {
             orbit.omega,
             orbit.period,
             y,
-            &self.s.integrator(),
-            self.s.newton_tol,
-            self.s.newton_iterations,
+            self.s,
         )
         .ok()?;
         let x = orbit.point();
@@ -337,13 +337,6 @@ impl<S: ForcedSystem> Builder<'_, S> {
             .take(orbit.period as usize)
             .any(|&it| max_dist(it, x) <= SAME_ORBIT.max(10.0 * self.s.newton_tol))
             .then_some(b)
-    }
-
-    /// Within [`NEAR`] of a computed branch (no Newton): the test while following a branch.
-    fn near_branch(&self, orbit: &Orbit) -> Option<usize> {
-        self.nearest(orbit.period, orbit.omega, orbit.point())
-            .filter(|&(_, d, _)| d <= NEAR)
-            .map(|(b, _, _)| b)
     }
 
     fn end_of(&self, d: &Direction, start_omega: f64) -> BranchEnd {
@@ -375,7 +368,7 @@ impl<S: ForcedSystem> Builder<'_, S> {
             .iter()
             .map(|&x| unknowns(x, start.orbit.omega))
             .collect();
-        let joins = |o: &Orbit| self.near_branch(o);
+        let joins = |o: &Orbit| self.on_branch(o);
         let forward = follow(
             self.system,
             &start,
@@ -472,7 +465,9 @@ impl<S: ForcedSystem> Builder<'_, S> {
             });
         }
         for (i, p) in points.iter().enumerate() {
-            if p.event == Some(Kind::PeriodDoubling) && 2 * period <= self.s.max_period {
+            if p.event == Some(Kind::PeriodDoubling)
+                && 2 * period <= self.s.max_switch_period.min(self.s.max_period)
+            {
                 self.pending.push_back((index, i));
             }
         }
@@ -532,7 +527,7 @@ impl<S: ForcedSystem> Builder<'_, S> {
             return;
         }
         self.seeds.offered += 1;
-        if let Some((_, d, _)) = self.nearest(seed.period, seed.omega, seed.point)
+        if let Some((_, d, _, _)) = self.nearest(seed.period, seed.omega, seed.point)
             && d <= NEAR
         {
             self.seeds.on_branch += 1;
@@ -543,9 +538,7 @@ impl<S: ForcedSystem> Builder<'_, S> {
             seed.omega,
             seed.period,
             seed.point,
-            &s.integrator(),
-            s.newton_tol,
-            s.newton_iterations,
+            s,
         );
         let orbit = match refined {
             Ok(o) => o,
@@ -574,9 +567,7 @@ impl<S: ForcedSystem> Builder<'_, S> {
                 seed.omega,
                 d as u32,
                 orbit.point(),
-                &s.integrator(),
-                s.newton_tol,
-                s.newton_iterations,
+                s,
             ) {
                 Ok(o) => o,
                 Err(_) => orbit,
@@ -668,9 +659,7 @@ pub fn frequency_response<S: ForcedSystem>(
             lo,
             1,
             system.rest_state(),
-            &settings.integrator(),
-            settings.newton_tol,
-            settings.newton_iterations,
+            settings,
         ) {
             Ok(orbit) => match b.start_point(orbit) {
                 Some(p) => {
@@ -786,9 +775,7 @@ fn orbits_at<S: ForcedSystem>(b: &Builder<'_, S>, omega: f64) -> AtSpeed {
                 omega,
                 br.period,
                 y,
-                &s.integrator(),
-                s.newton_tol,
-                s.newton_iterations,
+                s,
             ) {
                 Ok(o) => {
                     let x = o.point();
@@ -827,4 +814,87 @@ fn orbits_at<S: ForcedSystem>(b: &Builder<'_, S>, omega: f64) -> AtSpeed {
         orbits,
         failures,
     }
+}
+
+impl Frf {
+    /// At each speed of `rpm`, the largest RMS among the stable orbits of the computed
+    /// branches: on every segment between two stable points that spans the speed, the RMS
+    /// interpolated linearly in speed. `None` where no stable orbit crosses the speed.
+    pub fn worst_stable(&self, rpm: &[f64]) -> Vec<Option<f64>> {
+        rpm.iter()
+            .map(|&r| {
+                let mut worst: Option<f64> = None;
+                for b in &self.branches {
+                    for w in b.points.windows(2) {
+                        let (p, q) = (&w[0], &w[1]);
+                        let (lo, hi) = (p.rpm.min(q.rpm), p.rpm.max(q.rpm));
+                        if !(p.stable && q.stable) || r < lo || r > hi {
+                            continue;
+                        }
+                        let rms = if hi > lo {
+                            p.rms + (r - p.rpm) / (q.rpm - p.rpm) * (q.rms - p.rms)
+                        } else {
+                            p.rms.max(q.rms)
+                        };
+                        worst = Some(worst.map_or(rms, |v: f64| v.max(rms)));
+                    }
+                }
+                worst
+            })
+            .collect()
+    }
+}
+
+/// The objective `dte_rms_worst_stable` of one load: the mean over the speeds of `sweeps[0]` of
+/// the largest RMS among the stable responses, i.e. the stable orbits of `frf`
+/// ([`Frf::worst_stable`]) and the attractors that the sweeps reached at that speed (those
+/// that are not periodic within the FRF's periods have no branch).
+pub fn worst_stable_mean(frf: &Frf, sweeps: &[&Sweep]) -> f64 {
+    let rpm = &sweeps[0].rpm;
+    let branch = frf.worst_stable(rpm);
+    let mut total = 0.0;
+    for (i, b) in branch.iter().enumerate() {
+        let mut worst = b.unwrap_or(0.0);
+        for sw in sweeps {
+            for r in std::iter::once(&sw.response).chain(sw.down.iter()) {
+                if let Some(v) = r.rms.get(i).copied().flatten() {
+                    worst = worst.max(v);
+                }
+            }
+        }
+        total += worst;
+    }
+    total / rpm.len() as f64
+}
+
+/// The frequency response of the gear mesh over the speed range of the first of `sweeps`
+/// (rpm_min to rpm_max of its settings), seeded by the periodic attractors of all of them, with
+/// the orbits at the speeds `at_rpm`. Errors for an invalid model or settings, or no sweep.
+pub fn gear_frf(
+    mesh: &GearMesh,
+    settings: &FrfSettings,
+    sweeps: &[&Sweep],
+    at_rpm: &[f64],
+) -> Result<Frf, DynamicsError> {
+    mesh.validate()?;
+    let first = sweeps.first().ok_or(DynamicsError::InvalidSettings {
+        field: "sweeps",
+        reason: "a frequency response needs at least one sweep for its range and starts".into(),
+    })?;
+    let range = (
+        mesh.mesh_frequency_ratio(first.settings.rpm_min),
+        mesh.mesh_frequency_ratio(first.settings.rpm_max),
+    );
+    let seeds: Vec<Seed> = sweeps.iter().flat_map(|s| seeds_of(s)).collect();
+    let at: Vec<f64> = at_rpm
+        .iter()
+        .map(|&r| mesh.mesh_frequency_ratio(r))
+        .collect();
+    let mut frf = frequency_response(mesh, settings, range, &seeds, &at)?;
+    // The speeds as given, not as converted there and back.
+    (frf.rpm_min, frf.rpm_max) = (first.settings.rpm_min, first.settings.rpm_max);
+    for (a, &r) in frf.at.iter_mut().zip(at_rpm) {
+        a.rpm = r;
+    }
+    Ok(frf)
 }

@@ -15,7 +15,7 @@
 //!   onto the doubled branch at a period doubling;
 //! * [`frf`]: the whole procedure (starts from the linear orbit at the lowest speed, from
 //!   period doublings and from the sweeps' periodic attractors), the orbits at asked speeds,
-//!   and the worst stable response ([`worst_stable_rms`]) for the optimizer.
+//!   and the worst stable response ([`worst_stable_mean`]) for the optimizer.
 //!
 //! Why shooting on RADAU5 and not collocation: the state has two components and the orbits of
 //! interest have up to 8 mesh periods with contact transitions 10⁻⁴ wide in x̄ (λb ≈ 1.6·10⁴);
@@ -39,7 +39,7 @@ pub mod shooting;
 pub use bifurcation::Kind as BifurcationKind;
 pub use frf::{
     AtOrbit, AtSpeed, Bifurcation, BranchEnd, EndKind, Frf, FrfBranch, FrfFailure, FrfPoint,
-    Seed, SeedCounts, Source, Start, frequency_response, seeds_of,
+    Seed, SeedCounts, Source, Start, frequency_response, gear_frf, seeds_of, worst_stable_mean,
 };
 pub use settings::FrfSettings;
 pub use shooting::{ForcedSystem, Mat2, Orbit, PeriodMap, ShootingError, period_map, refine};

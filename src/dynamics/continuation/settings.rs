@@ -15,6 +15,12 @@ pub struct FrfSettings {
     pub atol: f64,
     /// Step attempts allowed per map evaluation.
     pub max_steps: u64,
+    /// The relative error of det M aimed at per map (Liouville's check): it sets the steps on
+    /// the oscillation of the tangent dynamics (see `shooting`).
+    pub liouville_target: f64,
+    /// Largest change of a = λb(x̄ − ē ∓ 1) per step at the middle of a contact layer (see
+    /// `shooting::ResolvedMesh`).
+    pub layer_step: f64,
     /// Newton converges when its step (max norm in x̄, x̄', Ω) is at most this.
     pub newton_tol: f64,
     /// Map evaluations allowed per Newton solve.
@@ -25,32 +31,39 @@ pub struct FrfSettings {
     pub step_max: f64,
     /// Largest turn of the tangent between two points (deg); a larger one halves the step.
     pub max_turn_deg: f64,
-    /// Longest period (in mesh periods) of a branch: starts of longer periods are skipped and
-    /// period doubling is not followed beyond it.
+    /// Longest period (in mesh periods) of a branch: starts of longer periods are skipped.
     pub max_period: u32,
+    /// Longest period that branch switching at a period doubling creates (1 → 2 → 4 by
+    /// default): further doublings of a cascade are located and reported, not followed; a
+    /// longer periodic attractor of a sweep still starts its own branch.
+    pub max_switch_period: u32,
     /// Points allowed per branch.
     pub max_points: usize,
     /// Distance from a period-doubling point along the critical eigenvector at which the
     /// doubled branch is first solved.
     pub switch_offset: f64,
-    /// A branch ends where an orbit reaches |x̄| beyond this (in half backlashes): the
-    /// model's range. Near the parametric resonance the branches of the backlash model grow
-    /// without bound towards a vertical asymptote in speed (the large-amplitude orbits of a
-    /// piecewise-linear oscillator exist only where its linear parametric system has a
-    /// multiplier 1); 5 half backlashes are 20 times the static deflection of the paper's pair.
-    pub max_abs_x_bar: f64,
+    /// A branch ends where an orbit's amplitude (max x̄ − min x̄)/2 exceeds this, in half
+    /// backlashes: the model's range. Near the parametric resonance the branches of the
+    /// backlash model grow without bound towards a vertical asymptote in speed (the
+    /// large-amplitude orbits of a piecewise-linear oscillator exist only where its linear
+    /// parametric system has a multiplier 1); 5 half backlashes are 20 times the static
+    /// deflection of the paper's pair.
+    pub max_amplitude: f64,
 }
 
 impl Default for FrfSettings {
-    /// RADAU5 at rtol = 1e-9, atol = 1e-11, 10⁶ steps per map; Newton to 1e-7 in at most
+    /// RADAU5 at rtol = 1e-9, atol = 1e-11, 10⁶ steps per map, det M to 3·10⁻⁹ per map,
+    /// contact layers in steps of Δa ≤ 0.5; Newton to 1e-7 in at most
     /// 8 evaluations; arclength steps from 10⁻² in [10⁻⁷, 0.05] with at most 12° of turn;
-    /// periods up to 8; 5000 points per branch; branch switching at 10⁻² from the
-    /// period-doubling point; branches end at |x̄| = 5.
+    /// periods up to 8, branch switching up to period 4; 5000 points per branch; branch switching at 10⁻² from the
+    /// period-doubling point; branches end at an amplitude of 5.
     fn default() -> Self {
         Self {
             rtol: 1e-9,
             atol: 1e-11,
             max_steps: 1_000_000,
+            liouville_target: 3e-9,
+            layer_step: 0.5,
             newton_tol: 1e-7,
             newton_iterations: 8,
             step_initial: 0.02,
@@ -58,9 +71,10 @@ impl Default for FrfSettings {
             step_max: 0.2,
             max_turn_deg: 20.0,
             max_period: 8,
+            max_switch_period: 4,
             max_points: 5000,
             switch_offset: 1e-2,
-            max_abs_x_bar: 5.0,
+            max_amplitude: 5.0,
         }
     }
 }
@@ -73,13 +87,15 @@ impl FrfSettings {
         };
         for (field, v) in [
             ("atol", self.atol),
+            ("liouville_target", self.liouville_target),
+            ("layer_step", self.layer_step),
             ("newton_tol", self.newton_tol),
             ("step_initial", self.step_initial),
             ("step_min", self.step_min),
             ("step_max", self.step_max),
             ("max_turn_deg", self.max_turn_deg),
             ("switch_offset", self.switch_offset),
-            ("max_abs_x_bar", self.max_abs_x_bar),
+            ("max_amplitude", self.max_amplitude),
         ] {
             if !(v.is_finite() && v > 0.0) {
                 return bad(field, format!("must be finite and > 0, is {v}"));
@@ -107,6 +123,7 @@ impl FrfSettings {
             ("max_steps", self.max_steps),
             ("newton_iterations", self.newton_iterations as u64),
             ("max_period", self.max_period as u64),
+            ("max_switch_period", self.max_switch_period as u64),
             ("max_points", self.max_points as u64),
         ] {
             if v == 0 {
@@ -116,8 +133,7 @@ impl FrfSettings {
         Ok(())
     }
 
-    pub fn integrator_pub(&self) -> IntegratorSettings { self.integrator() }
-    pub(crate) fn integrator(&self) -> IntegratorSettings {
+    pub fn integrator(&self) -> IntegratorSettings {
         IntegratorSettings {
             rtol: self.rtol,
             atol: self.atol,

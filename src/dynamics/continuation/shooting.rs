@@ -51,8 +51,9 @@
 
 use std::f64::consts::TAU;
 
+use super::settings::FrfSettings;
 use crate::dynamics::ode::{
-    DenseStep, IntegrationError, Integrator, IntegratorSettings, OdeModel, State, StepObserver,
+    DenseStep, IntegrationError, Integrator, OdeModel, State, StepObserver,
 };
 use crate::dynamics::radau5::Radau5;
 use crate::dynamics::response::Moments;
@@ -66,8 +67,9 @@ pub type Mat2 = [[f64; 2]; 2];
 pub trait ForcedSystem: Sync {
     /// The right-hand side at one frequency ratio.
     type Model: OdeModel + Sync;
-    /// The model at frequency ratio Ω (forcing period 2π/Ω in τ).
-    fn at_ratio(&self, omega: f64) -> Self::Model;
+    /// The model at frequency ratio Ω (forcing period 2π/Ω in τ), with the step limits of
+    /// `s` where the model has thin layers.
+    fn at_ratio(&self, omega: f64, s: &FrfSettings) -> Self::Model;
     /// tr ∂f/∂y, the same everywhere (−2ζ for a linearly damped oscillator).
     fn jacobian_trace(&self) -> f64;
     /// The state a first orbit is sought from at the lowest frequency (at rest in static
@@ -79,10 +81,11 @@ pub trait ForcedSystem: Sync {
 
 impl ForcedSystem for GearMesh {
     type Model = ResolvedMesh;
-    fn at_ratio(&self, omega: f64) -> ResolvedMesh {
+    fn at_ratio(&self, omega: f64, s: &FrfSettings) -> ResolvedMesh {
         ResolvedMesh {
             inner: GearMesh::at_ratio(self, omega),
             lambda_b: self.lambda_b,
+            layer_step: s.layer_step,
         }
     }
     fn jacobian_trace(&self) -> f64 {
@@ -104,7 +107,7 @@ impl ForcedSystem for GearMesh {
 /// must integrate through. A step straddling the layer gets ∫J wrong by up to the step length
 /// and the monodromy matrix by 10⁻³–10⁻² (measured on case A at 11 000 rpm: multipliers that
 /// moved in the third digit between rtol = 10⁻⁸ and 10⁻¹²). So inside the layer a step may
-/// change a by at most [`LAYER_STEP`]·(1 + |a|/2) (finest where tanh bends most), and on the
+/// change a by at most [`FrfSettings::layer_step`]·(1 + |a|/2) (finest where tanh bends most), and on the
 /// way to it a step may cover at most half the remaining distance, both from the contact
 /// velocity x̄' − ē' and the acceleration x̄''. With this the multipliers agree with a
 /// finite-difference monodromy at rtol = 10⁻¹² to about 10⁻⁷ (10⁻⁶ with a step of 1).
@@ -112,13 +115,13 @@ impl ForcedSystem for GearMesh {
 pub struct ResolvedMesh {
     inner: MeshAtSpeed,
     lambda_b: f64,
+    /// [`FrfSettings::layer_step`].
+    layer_step: f64,
 }
 
 /// Half-width of the contact layer in a = λb(x̄ − ē ∓ 1): beyond it the slope of F₁, F₂
 /// differs from 0 or 1 by less than 10⁻⁵.
 pub const LAYER: f64 = 7.0;
-/// Largest change of a per step at the middle of the layer.
-pub const LAYER_STEP: f64 = 0.5;
 
 /// The time to move by `dx` at speed `u` and acceleration `acc` (magnitudes).
 fn time_to_cover(dx: f64, u: f64, acc: f64) -> f64 {
@@ -151,10 +154,10 @@ impl OdeModel for ResolvedMesh {
             let d = c - edge;
             let a = (lb * d).abs();
             if a < LAYER {
-                h = h.min(time_to_cover(LAYER_STEP * (1.0 + 0.5 * a) / lb, u, acc));
+                h = h.min(time_to_cover(self.layer_step * (1.0 + 0.5 * a) / lb, u, acc));
             } else if d * u < 0.0 || d * acc < 0.0 {
                 let gap = d.abs() - LAYER / lb;
-                let entry = time_to_cover(LAYER_STEP * (1.0 + 0.5 * LAYER) / lb, u, acc);
+                let entry = time_to_cover(self.layer_step * (1.0 + 0.5 * LAYER) / lb, u, acc);
                 h = h.min((0.5 * time_to_cover(gap, u, acc)).max(entry));
             }
         }
@@ -186,19 +189,17 @@ const A: [[f64; 3]; 3] = [
 /// it follows the slow mesh stiffness quasi-statically while Φ oscillates at ω_n), so the
 /// error estimate of y does not bound this. Over a map of duration nT the steps ωh ≤ y add up
 /// to an error of about ω nT y⁵/3600; `max_oscillation_step` chooses y so that this is
-/// [`LIOUVILLE_BUDGET`].
+/// [`FrfSettings::liouville_target`].
 struct Resolved<'a, M: OdeModel> {
     model: &'a M,
     /// Largest ωh per step.
     y: f64,
 }
 
-/// The relative error of det M that the step limit of [`Resolved`] aims at, per map.
-pub const LIOUVILLE_BUDGET: f64 = 3e-9;
-
-/// ωh per step for a map of duration `duration` with frequencies up to `omega`.
-fn max_oscillation_step(omega: f64, duration: f64) -> f64 {
-    (3600.0 * LIOUVILLE_BUDGET / (omega * duration)).powf(0.2).min(0.2)
+/// ωh per step for a map of duration `duration` with frequencies up to `omega`, for a
+/// relative error `target` of det M.
+fn max_oscillation_step(omega: f64, duration: f64, target: f64) -> f64 {
+    (3600.0 * target / (omega * duration)).powf(0.2).min(0.5)
 }
 
 /// Spectral radius of the Jacobian of `model` at (t, y).
@@ -400,15 +401,16 @@ pub fn period_map<M: OdeModel>(
     omega: f64,
     n: u32,
     x0: State,
-    settings: &IntegratorSettings,
+    s: &FrfSettings,
 ) -> Result<PeriodMap, ShootingError> {
+    let settings = &s.integrator();
     let fail = |source| ShootingError::Integration { omega, source };
     let period = TAU / omega;
     // The oscillation frequency scale from the start: ω at x₀ (at least 1, the mean mesh).
     let scale = jacobian_radius(model, &model.freeze(0.0), x0).max(1.0);
     let model = &Resolved {
         model,
-        y: max_oscillation_step(scale, period * n as f64),
+        y: max_oscillation_step(scale, period * n as f64, s.liouville_target),
     };
     let mut integ = Radau5::new(settings, 0.0, x0).map_err(fail)?;
     let mut v = Variational {
@@ -471,21 +473,22 @@ pub(crate) fn solve2(a: Mat2, b: State) -> Option<State> {
 }
 
 /// Newton's method on Pⁿ(x) − x = 0 at fixed Ω from `x0` (module doc): converged when the
-/// Newton step is at most `tol` (max norm), within `max_iterations` evaluations.
+/// Newton step is at most [`FrfSettings::newton_tol`] (max norm), within
+/// [`FrfSettings::newton_iterations`] evaluations.
 pub fn refine<S: ForcedSystem>(
     system: &S,
     omega: f64,
     n: u32,
     x0: State,
-    settings: &IntegratorSettings,
-    tol: f64,
-    max_iterations: u32,
+    s: &FrfSettings,
 ) -> Result<Orbit, ShootingError> {
-    let model = system.at_ratio(omega);
+    let (tol, max_iterations) = (s.newton_tol, s.newton_iterations);
+    PROBE_REFINES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let model = system.at_ratio(omega, s);
     let mut x = x0;
     let mut step = f64::INFINITY;
     for _ in 0..max_iterations {
-        let map = period_map(&model, omega, n, x, settings)?;
+        let map = period_map(&model, omega, n, x, s)?;
         let m = map.monodromy;
         let r = map.residual();
         let a = [[m[0][0] - 1.0, m[0][1]], [m[1][0], m[1][1] - 1.0]];
@@ -511,3 +514,5 @@ pub fn refine<S: ForcedSystem>(
 pub static PROBE_STEPS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
 pub static PROBE_EVALS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
 pub static PROBE_BUCKETS: [std::sync::atomic::AtomicU64; 30] = [const { std::sync::atomic::AtomicU64::new(0) }; 30];
+pub static PROBE_REFINES: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+pub static PROBE_LOCATE: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
