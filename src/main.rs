@@ -229,7 +229,11 @@ fn dispatch(command: Command) -> spurlab::Result<u8> {
         } => {
             let (study, mut options) = analysis(target);
             options.speeds = speeds;
-            print_json(&spurlab::cli::frf(&study, &options, &at.unwrap_or_default())?);
+            print_json(&spurlab::cli::frf(
+                &study,
+                &options,
+                &at.unwrap_or_default(),
+            )?);
         }
         Command::Diff {
             old,

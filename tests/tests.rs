@@ -5,6 +5,9 @@
 mod bad_input;
 /// The STE of the paper's pair under mesh refinement.
 mod convergence;
+/// The frequency response of the paper's case A: every perturbed-start point on a computed
+/// stable branch, every jump of the up/down sweeps at a fold or period doubling.
+mod frf;
 /// `spurlab geometry` against the paper's Table 2.
 mod geometry;
 /// The paper's case D optimized with Table 3's GA: what the optimum looks like.

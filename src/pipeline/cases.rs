@@ -361,7 +361,10 @@ fn frequency_responses(
 ) -> Result<()> {
     use rayon::prelude::*;
     let study = engine.study;
-    let stage = progress.stage(format!("frequency response {}", case.name), loads.len() as u64);
+    let stage = progress.stage(
+        format!("frequency response {}", case.name),
+        loads.len() as u64,
+    );
     let frfs: Vec<std::result::Result<_, String>> = loads
         .par_iter()
         .map(|l| {
@@ -383,7 +386,10 @@ fn frequency_responses(
         l.frf = Some(f.map_err(|e| {
             stage_error(
                 "dynamics",
-                format!("case {}, load {} (frequency response): {e}", case.name, l.name),
+                format!(
+                    "case {}, load {} (frequency response): {e}",
+                    case.name, l.name
+                ),
             )
         })?);
     }

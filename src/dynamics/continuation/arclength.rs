@@ -16,8 +16,12 @@
 //!
 //! **Step control.** Δs grows by 1.6 after a corrector that needed at most 2 evaluations and
 //! shrinks by 0.6 after one that needed 5 or more, within [`FrfSettings::step_min`],
-//! [`FrfSettings::step_max`]; a failed corrector or a tangent turning by more than
-//! [`FrfSettings::max_turn_deg`] halves it. Below `step_min` the branch ends with a step-size
+//! [`FrfSettings::step_max`]; a failed corrector, a tangent turning by more than
+//! [`FrfSettings::max_turn_deg`] or multipliers moving by more than
+//! [`FrfSettings::max_multiplier_change`], or by more than half their distance from +1 and −1
+//! (but at least 0.02), halve it. The last keeps a multiplier from crossing −1 or +1 and back
+//! within one step, which no test function would see: on case A at 470 N m a 200 rpm step
+//! near 6 800 rpm hid two period doublings (a multiplier from −0.993 to −0.90 ± 0.15i). Below `step_min` the branch ends with a step-size
 //! collapse, reported with the speed where it happened.
 //!
 //! **Events** between two accepted points (see [`super::bifurcation`]): a sign change of a test
@@ -30,9 +34,11 @@
 //! the model's range ([`FrfSettings::max_amplitude`]), at the point cap, or at a failure.
 
 use super::bifurcation::{self, Event};
-use crate::dynamics::ode::State;
+use super::floquet::multipliers;
 use super::settings::FrfSettings;
+use super::shooting::Mat2;
 use super::shooting::{ForcedSystem, Orbit, ShootingError, period_map, refine};
+use crate::dynamics::ode::State;
 
 /// A vector (x̄, x̄', wΩ): the continuation's unknowns, Ω weighted by [`OMEGA_WEIGHT`].
 pub(crate) type Vec3 = [f64; 3];
@@ -210,8 +216,7 @@ fn at_bound<S: ForcedSystem>(
     let (ua, ub) = (a.u(), unknowns(b.point(), b.omega));
     let f = (bound - a.orbit.omega) / (b.omega - a.orbit.omega);
     let x = [ua[0] + f * (ub[0] - ua[0]), ua[1] + f * (ub[1] - ua[1])];
-    refine(system, bound, period, x, s)
-    .ok()
+    refine(system, bound, period, x, s).ok()
 }
 
 /// Largest distance between the iterates d periods apart: 0 when the period-n orbit is one
@@ -220,13 +225,48 @@ pub(crate) fn divisor_gap(orbit: &Orbit, d: usize) -> f64 {
     let it = &orbit.map.iterates;
     let n = it.len() - 1;
     (0..=n - d)
-        .map(|k| (it[k + d][0] - it[k][0]).abs().max((it[k + d][1] - it[k][1]).abs()))
+        .map(|k| {
+            (it[k + d][0] - it[k][0])
+                .abs()
+                .max((it[k + d][1] - it[k][1]).abs())
+        })
         .fold(0.0, f64::max)
 }
 
 /// Orbits of a period-n branch within this gap (max norm) of a divisor-period orbit have
 /// collapsed onto it.
 pub(crate) const COLLAPSE_GAP: f64 = 1e-3;
+
+/// A step whose iterate difference x_d − x₀ reverses (to within 25°) while below this in
+/// length passed through the divisor-period orbit: at a period doubling of a linear regime the
+/// doubled branch is a vertical line through it, x_d − x₀ = 2εφ, which large steps cross.
+const THROUGH_GAP: f64 = 0.5;
+
+/// x_d − x₀ of an orbit.
+fn iterate_difference(orbit: &Orbit, d: usize) -> State {
+    let it = &orbit.map.iterates;
+    [it[d][0] - it[0][0], it[d][1] - it[0][1]]
+}
+
+/// How far the multipliers moved between two monodromy matrices (paired by modulus).
+fn multiplier_change(a: Mat2, b: Mat2) -> f64 {
+    let (ma, mb) = (multipliers(a), multipliers(b));
+    (0..2)
+        .map(|k| (ma[k][0] - mb[k][0]).hypot(ma[k][1] - mb[k][1]))
+        .fold(0.0, f64::max)
+}
+
+/// The distance of the multipliers of `m` from +1 and −1.
+fn distance_to_critical(m: Mat2) -> f64 {
+    multipliers(m)
+        .iter()
+        .map(|z| (z[0] - 1.0).hypot(z[1]).min((z[0] + 1.0).hypot(z[1])))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The move of the multipliers allowed per step never falls below this, however close they
+/// are to ±1 (a crossing then takes a few steps).
+const MIN_MULTIPLIER_CHANGE: f64 = 0.02;
 
 /// Distance from `p` to the segment a–b.
 fn distance_to_segment(p: Vec3, a: Vec3, b: Vec3) -> f64 {
@@ -287,7 +327,13 @@ pub(crate) fn follow<S: ForcedSystem>(
                 continue;
             }
         };
-        if dot(t, tn) < cos_turn && ds > 2.0 * s.step_min {
+        let (m0, m1) = (cur.orbit.map.monodromy, orbit.map.monodromy);
+        let critical = distance_to_critical(m0).min(distance_to_critical(m1));
+        let allowed = s
+            .max_multiplier_change
+            .min((0.5 * critical).max(MIN_MULTIPLIER_CHANGE));
+        let jumped = multiplier_change(m0, m1) > allowed;
+        if (dot(t, tn) < cos_turn || jumped) && ds > 2.0 * s.step_min {
             ds *= 0.5;
             continue;
         }
@@ -327,10 +373,19 @@ pub(crate) fn follow<S: ForcedSystem>(
         if 0.5 * (last.orbit.map.max - last.orbit.map.min) > s.max_amplitude {
             break End::Amplitude(last.orbit.omega);
         }
-        // Collapse onto a divisor period.
+        // Collapse onto a divisor period: close to it, or through it (the pitchfork's vertex,
+        // where the difference of the iterates d periods apart changes sign).
         if let Some(d) = (1..period as usize)
             .filter(|d| period as usize % d == 0)
-            .find(|&d| divisor_gap(&last.orbit, d) < COLLAPSE_GAP)
+            .find(|&d| {
+                let (a, b) = (
+                    iterate_difference(&cur.orbit, d),
+                    iterate_difference(&last.orbit, d),
+                );
+                let (na, nb) = (a[0].hypot(a[1]), b[0].hypot(b[1]));
+                divisor_gap(&last.orbit, d) < COLLAPSE_GAP
+                    || (a[0] * b[0] + a[1] * b[1] < -0.9 * na * nb && na.max(nb) < THROUGH_GAP)
+            })
         {
             break End::Collapsed {
                 period: d as u32,

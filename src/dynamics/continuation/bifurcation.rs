@@ -168,9 +168,8 @@ pub(crate) fn switch_at_period_doubling<S: ForcedSystem>(
         let eps = s.switch_offset * factor;
         match correct(system, doubled, from, along, eps, s) {
             Ok((orbit, _)) if divisor_gap(&orbit, pd.period as usize) > 0.25 * eps => {
-                let tangent = tangent(&orbit, along).ok_or(ShootingError::SingularNewton {
-                    omega: orbit.omega,
-                })?;
+                let tangent = tangent(&orbit, along)
+                    .ok_or(ShootingError::SingularNewton { omega: orbit.omega })?;
                 return Ok(Point {
                     orbit,
                     tangent,

@@ -321,14 +321,7 @@ impl<S: ForcedSystem> Builder<'_, S> {
         if d > FAR.max(0.5 * segment) {
             return None;
         }
-        let other = refine(
-            self.system,
-            orbit.omega,
-            orbit.period,
-            y,
-            self.s,
-        )
-        .ok()?;
+        let other = refine(self.system, orbit.omega, orbit.period, y, self.s).ok()?;
         let x = orbit.point();
         other
             .map
@@ -416,10 +409,7 @@ impl<S: ForcedSystem> Builder<'_, S> {
                 sig(start_rpm)
             )
         };
-        for (d, dir) in [
-            (Some(&forward), "forward"),
-            (backward.as_ref(), "backward"),
-        ] {
+        for (d, dir) in [(Some(&forward), "forward"), (backward.as_ref(), "backward")] {
             if let Some(Direction {
                 end: End::StepCollapse { omega, error },
                 ..
@@ -437,13 +427,15 @@ impl<S: ForcedSystem> Builder<'_, S> {
                 });
             }
             if let Some(Direction {
-                end: End::PointCap,
-                ..
+                end: End::PointCap, ..
             }) = d
             {
                 self.failures.push(FrfFailure {
                     branch: Some(index),
-                    rpm: self.rpm(d.and_then(|d| d.points.last()).map_or(omega0, |p| p.orbit.omega)),
+                    rpm: self.rpm(
+                        d.and_then(|d| d.points.last())
+                            .map_or(omega0, |p| p.orbit.omega),
+                    ),
                     message: format!(
                         "{}: stopped at the cap of {} points",
                         label(dir),
@@ -533,13 +525,7 @@ impl<S: ForcedSystem> Builder<'_, S> {
             self.seeds.on_branch += 1;
             return;
         }
-        let refined = refine(
-            self.system,
-            seed.omega,
-            seed.period,
-            seed.point,
-            s,
-        );
+        let refined = refine(self.system, seed.omega, seed.period, seed.point, s);
         let orbit = match refined {
             Ok(o) => o,
             Err(e) => {
@@ -562,13 +548,7 @@ impl<S: ForcedSystem> Builder<'_, S> {
             .filter(|d| seed.period as usize % d == 0)
             .find(|&d| divisor_gap(&orbit, d) < COLLAPSE_GAP)
         {
-            Some(d) => match refine(
-                self.system,
-                seed.omega,
-                d as u32,
-                orbit.point(),
-                s,
-            ) {
+            Some(d) => match refine(self.system, seed.omega, d as u32, orbit.point(), s) {
                 Ok(o) => o,
                 Err(_) => orbit,
             },
@@ -654,13 +634,7 @@ pub fn frequency_response<S: ForcedSystem>(
             ),
         });
     } else {
-        match refine(
-            system,
-            lo,
-            1,
-            system.rest_state(),
-            settings,
-        ) {
+        match refine(system, lo, 1, system.rest_state(), settings) {
             Ok(orbit) => match b.start_point(orbit) {
                 Some(p) => {
                     b.add(p, Source::Linear, None, false);
@@ -669,8 +643,7 @@ pub fn frequency_response<S: ForcedSystem>(
                 None => b.failures.push(FrfFailure {
                     branch: None,
                     rpm: system.rpm(lo),
-                    message: "the linear-regime orbit at the lowest speed is a branch point"
-                        .into(),
+                    message: "the linear-regime orbit at the lowest speed is a branch point".into(),
                 }),
             },
             Err(e) => b.failures.push(FrfFailure {
@@ -727,11 +700,7 @@ fn finish<S: ForcedSystem>(b: Builder<'_, S>, at_omega: &[f64]) -> Frf {
             }
         }
     }
-    let at: Vec<AtSpeed> = at_omega
-        .par_iter()
-        .map(|&omega| orbits_at(&b, omega))
-        .collect();
-    let branches = b
+    let branches: Vec<FrfBranch> = b
         .branches
         .iter()
         .map(|br| FrfBranch {
@@ -740,6 +709,10 @@ fn finish<S: ForcedSystem>(b: Builder<'_, S>, at_omega: &[f64]) -> Frf {
             ends: br.ends.clone(),
             points: br.points.iter().map(|p| frf_point(system, p)).collect(),
         })
+        .collect();
+    let at: Vec<AtSpeed> = at_omega
+        .par_iter()
+        .map(|&omega| orbits_at(system, s, &branches, omega))
         .collect();
     Frf {
         settings: *s,
@@ -754,29 +727,27 @@ fn finish<S: ForcedSystem>(b: Builder<'_, S>, at_omega: &[f64]) -> Frf {
     }
 }
 
-/// Every crossing of the computed branches with Ω, solved at Ω (module doc).
-fn orbits_at<S: ForcedSystem>(b: &Builder<'_, S>, omega: f64) -> AtSpeed {
-    let s = b.s;
+/// Every crossing of `branches` with Ω, solved at Ω (module doc).
+fn orbits_at<S: ForcedSystem>(
+    system: &S,
+    s: &FrfSettings,
+    branches: &[FrfBranch],
+    omega: f64,
+) -> AtSpeed {
     let mut orbits: Vec<AtOrbit> = Vec::new();
     let mut failures = Vec::new();
-    for (bi, br) in b.branches.iter().enumerate() {
+    for (bi, br) in branches.iter().enumerate() {
         let mut found: Vec<Orbit> = Vec::new();
         for w in br.points.windows(2) {
-            let (p, q) = (&w[0].orbit, &w[1].orbit);
-            let (lo, hi) = (p.omega.min(q.omega), p.omega.max(q.omega));
-            if omega < lo || omega > hi || hi == lo {
+            let (p, q) = (&w[0], &w[1]);
+            let (wp, wq) = (p.mesh_frequency_ratio, q.mesh_frequency_ratio);
+            if omega < wp.min(wq) || omega > wp.max(wq) || wp == wq {
                 continue;
             }
-            let f = (omega - p.omega) / (q.omega - p.omega);
-            let (a, c) = (p.point(), q.point());
+            let f = (omega - wp) / (wq - wp);
+            let (a, c) = (p.poincare, q.poincare);
             let y = [a[0] + f * (c[0] - a[0]), a[1] + f * (c[1] - a[1])];
-            match refine(
-                b.system,
-                omega,
-                br.period,
-                y,
-                s,
-            ) {
+            match refine(system, omega, br.period, y, s) {
                 Ok(o) => {
                     let x = o.point();
                     let seen = found.iter().any(|f| {
@@ -790,7 +761,7 @@ fn orbits_at<S: ForcedSystem>(b: &Builder<'_, S>, omega: f64) -> AtSpeed {
                 }
                 Err(e) => failures.push(FrfFailure {
                     branch: Some(bi),
-                    rpm: b.system.rpm(omega),
+                    rpm: system.rpm(omega),
                     message: e.to_string(),
                 }),
             }
@@ -810,13 +781,22 @@ fn orbits_at<S: ForcedSystem>(b: &Builder<'_, S>, omega: f64) -> AtSpeed {
         }
     }
     AtSpeed {
-        rpm: b.system.rpm(omega),
+        rpm: system.rpm(omega),
         orbits,
         failures,
     }
 }
 
 impl Frf {
+    /// The orbits of every computed branch at the frequency ratios `omega` of `system` (the
+    /// one this response was computed for), as the `at` of [`frequency_response`].
+    pub fn orbits_at<S: ForcedSystem>(&self, system: &S, omega: &[f64]) -> Vec<AtSpeed> {
+        omega
+            .par_iter()
+            .map(|&w| orbits_at(system, &self.settings, &self.branches, w))
+            .collect()
+    }
+
     /// At each speed of `rpm`, the largest RMS among the stable orbits of the computed
     /// branches: on every segment between two stable points that spans the speed, the RMS
     /// interpolated linearly in speed. `None` where no stable orbit crosses the speed.
@@ -893,6 +873,13 @@ pub fn gear_frf(
     let mut frf = frequency_response(mesh, settings, range, &seeds, &at)?;
     // The speeds as given, not as converted there and back.
     (frf.rpm_min, frf.rpm_max) = (first.settings.rpm_min, first.settings.rpm_max);
+    for p in frf.branches.iter_mut().flat_map(|b| b.points.iter_mut()) {
+        if p.mesh_frequency_ratio == range.0 {
+            p.rpm = frf.rpm_min;
+        } else if p.mesh_frequency_ratio == range.1 {
+            p.rpm = frf.rpm_max;
+        }
+    }
     for (a, &r) in frf.at.iter_mut().zip(at_rpm) {
         a.rpm = r;
     }

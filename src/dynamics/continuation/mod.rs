@@ -38,8 +38,8 @@ pub mod shooting;
 
 pub use bifurcation::Kind as BifurcationKind;
 pub use frf::{
-    AtOrbit, AtSpeed, Bifurcation, BranchEnd, EndKind, Frf, FrfBranch, FrfFailure, FrfPoint,
-    Seed, SeedCounts, Source, Start, frequency_response, gear_frf, seeds_of, worst_stable_mean,
+    AtOrbit, AtSpeed, Bifurcation, BranchEnd, EndKind, Frf, FrfBranch, FrfFailure, FrfPoint, Seed,
+    SeedCounts, Source, Start, frequency_response, gear_frf, seeds_of, worst_stable_mean,
 };
 pub use settings::FrfSettings;
 pub use shooting::{ForcedSystem, Mat2, Orbit, PeriodMap, ShootingError, period_map, refine};

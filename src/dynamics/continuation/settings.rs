@@ -31,6 +31,9 @@ pub struct FrfSettings {
     pub step_max: f64,
     /// Largest turn of the tangent between two points (deg); a larger one halves the step.
     pub max_turn_deg: f64,
+    /// Largest move of a Floquet multiplier between two points (and half their distance from
+    /// ±1, but at least 0.02); a larger one halves the step.
+    pub max_multiplier_change: f64,
     /// Longest period (in mesh periods) of a branch: starts of longer periods are skipped.
     pub max_period: u32,
     /// Longest period that branch switching at a period doubling creates (1 → 2 → 4 by
@@ -54,7 +57,8 @@ pub struct FrfSettings {
 impl Default for FrfSettings {
     /// RADAU5 at rtol = 1e-9, atol = 1e-11, 10⁶ steps per map, det M to 3·10⁻⁹ per map,
     /// contact layers in steps of Δa ≤ 0.5; Newton to 1e-7 in at most
-    /// 8 evaluations; arclength steps from 10⁻² in [10⁻⁷, 0.05] with at most 12° of turn;
+    /// 8 evaluations; arclength steps from 10⁻² in [10⁻⁷, 0.05] with at most 20° of turn and 0.4 of
+    /// multiplier change;
     /// periods up to 8, branch switching up to period 4; 5000 points per branch; branch switching at 10⁻² from the
     /// period-doubling point; branches end at an amplitude of 5.
     fn default() -> Self {
@@ -70,6 +74,7 @@ impl Default for FrfSettings {
             step_min: 1e-7,
             step_max: 0.2,
             max_turn_deg: 20.0,
+            max_multiplier_change: 0.4,
             max_period: 8,
             max_switch_period: 4,
             max_points: 5000,
@@ -94,6 +99,7 @@ impl FrfSettings {
             ("step_min", self.step_min),
             ("step_max", self.step_max),
             ("max_turn_deg", self.max_turn_deg),
+            ("max_multiplier_change", self.max_multiplier_change),
             ("switch_offset", self.switch_offset),
             ("max_amplitude", self.max_amplitude),
         ] {

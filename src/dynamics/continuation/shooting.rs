@@ -154,7 +154,11 @@ impl OdeModel for ResolvedMesh {
             let d = c - edge;
             let a = (lb * d).abs();
             if a < LAYER {
-                h = h.min(time_to_cover(self.layer_step * (1.0 + 0.5 * a) / lb, u, acc));
+                h = h.min(time_to_cover(
+                    self.layer_step * (1.0 + 0.5 * a) / lb,
+                    u,
+                    acc,
+                ));
             } else if d * u < 0.0 || d * acc < 0.0 {
                 let gap = d.abs() - LAYER / lb;
                 let entry = time_to_cover(self.layer_step * (1.0 + 0.5 * LAYER) / lb, u, acc);
@@ -432,7 +436,8 @@ pub fn period_map<M: OdeModel>(
         return Err(ShootingError::SingularStep { omega });
     }
     PROBE_STEPS.fetch_add(integ.stats().steps, std::sync::atomic::Ordering::Relaxed);
-    PROBE_BUCKETS[((omega * 10.0) as usize).min(29)].fetch_add(integ.stats().steps, std::sync::atomic::Ordering::Relaxed);
+    PROBE_BUCKETS[((omega * 10.0) as usize).min(29)]
+        .fetch_add(integ.stats().steps, std::sync::atomic::Ordering::Relaxed);
     PROBE_EVALS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     Ok(PeriodMap {
         iterates,
@@ -513,6 +518,7 @@ pub fn refine<S: ForcedSystem>(
 
 pub static PROBE_STEPS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
 pub static PROBE_EVALS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-pub static PROBE_BUCKETS: [std::sync::atomic::AtomicU64; 30] = [const { std::sync::atomic::AtomicU64::new(0) }; 30];
+pub static PROBE_BUCKETS: [std::sync::atomic::AtomicU64; 30] =
+    [const { std::sync::atomic::AtomicU64::new(0) }; 30];
 pub static PROBE_REFINES: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
 pub static PROBE_LOCATE: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);

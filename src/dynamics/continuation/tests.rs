@@ -17,8 +17,14 @@ fn rk4_map<M: OdeModel>(m: &M, omega: f64, n: u32, y0: State, steps: usize) -> S
         for i in 0..steps {
             let t = i as f64 * h;
             let k1 = f(t, y);
-            let k2 = f(t + 0.5 * h, [y[0] + 0.5 * h * k1[0], y[1] + 0.5 * h * k1[1]]);
-            let k3 = f(t + 0.5 * h, [y[0] + 0.5 * h * k2[0], y[1] + 0.5 * h * k2[1]]);
+            let k2 = f(
+                t + 0.5 * h,
+                [y[0] + 0.5 * h * k1[0], y[1] + 0.5 * h * k1[1]],
+            );
+            let k3 = f(
+                t + 0.5 * h,
+                [y[0] + 0.5 * h * k2[0], y[1] + 0.5 * h * k2[1]],
+            );
             let k4 = f(t + h, [y[0] + h * k3[0], y[1] + h * k3[1]]);
             for j in 0..2 {
                 y[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
@@ -43,7 +49,10 @@ pub(crate) fn finite_difference_monodromy<M: OdeModel>(
             let (mut a, mut b) = (x, x);
             a[j] += d;
             b[j] -= d;
-            let (pa, pb) = (rk4_map(m, omega, n, a, steps), rk4_map(m, omega, n, b, steps));
+            let (pa, pb) = (
+                rk4_map(m, omega, n, a, steps),
+                rk4_map(m, omega, n, b, steps),
+            );
             for i in 0..2 {
                 c[i][j] = (pa[i] - pb[i]) / (2.0 * d);
             }
@@ -74,13 +83,22 @@ pub(crate) fn multiplier_gap(a: Mat2, b: Mat2) -> f64 {
 fn linear_oscillator_branch_matches_its_closed_form_to_1e_6() {
     let mesh = linear_limit_mesh();
     let (z, e1) = (mesh.zeta, mesh.e_bar[0].amplitude);
-    let frf = frequency_response(&mesh, &FrfSettings::default(), (0.3, 2.0), &[], &[0.97, 1.0])
-        .unwrap();
+    let frf = frequency_response(
+        &mesh,
+        &FrfSettings::default(),
+        (0.3, 2.0),
+        &[],
+        &[0.97, 1.0],
+    )
+    .unwrap();
     assert!(frf.failures.is_empty(), "{:?}", frf.failures);
     assert_eq!(frf.branches.len(), 1);
     assert!(frf.bifurcations.is_empty(), "{:?}", frf.bifurcations);
     let b = &frf.branches[0];
-    assert_eq!((b.ends[0].kind, b.ends[1].kind), (EndKind::Range, EndKind::Range));
+    assert_eq!(
+        (b.ends[0].kind, b.ends[1].kind),
+        (EndKind::Range, EndKind::Range)
+    );
     let oms: Vec<f64> = b.points.iter().map(|p| p.mesh_frequency_ratio).collect();
     assert!((oms[0] - 0.3).abs() < 1e-12 && (oms[oms.len() - 1] - 2.0).abs() < 1e-12);
     // Through the resonance with at least 20 points.
@@ -91,7 +109,10 @@ fn linear_oscillator_branch_matches_its_closed_form_to_1e_6() {
         let rms = e1 / (2.0 * ((1.0 - w * w).powi(2) + (2.0 * z * w).powi(2))).sqrt();
         let t = std::f64::consts::TAU / w;
         let wd = (1.0 - z * z).sqrt();
-        let mu = [(-z * t).exp() * (wd * t).cos(), (-z * t).exp() * (wd * t).sin().abs()];
+        let mu = [
+            (-z * t).exp() * (wd * t).cos(),
+            (-z * t).exp() * (wd * t).sin().abs(),
+        ];
         worst = worst.max((p.rms / rms - 1.0).abs());
         assert!((p.mean - 11.0).abs() < 1e-8, "mean {}", p.mean);
         assert!(p.stable);
@@ -125,7 +146,10 @@ fn frequency_derivative_matches_a_central_difference() {
         let w = map(omega).d_omega;
         for i in 0..2 {
             let fd = (a[i] - b[i]) / (2.0 * d);
-            assert!((w[i] - fd).abs() < 1e-6 * (1.0 + fd.abs()), "Ω {omega}: {w:?} vs {fd}");
+            assert!(
+                (w[i] - fd).abs() < 1e-6 * (1.0 + fd.abs()),
+                "Ω {omega}: {w:?} vs {fd}"
+            );
         }
     }
 }
@@ -176,7 +200,10 @@ fn duffing_folds_and_backbone_match_harmonic_balance_within_its_error() {
         // The fold's first-harmonic amplitude, √2·RMS.
         let fold = folds.iter().find(|f| f.mesh_frequency_ratio == w).unwrap();
         let a_fold = 2f64.sqrt() * fold.rms;
-        assert!((a_fold / a - 1.0).abs() < 0.2 * eps, "fold amplitude {a_fold} vs {a}");
+        assert!(
+            (a_fold / a - 1.0).abs() < 0.2 * eps,
+            "fold amplitude {a_fold} vs {a}"
+        );
     }
     // The peak lies on the backbone (to 2ζ² from the damping and the ε² error).
     let peak = frf.branches[0]
@@ -189,7 +216,8 @@ fn duffing_folds_and_backbone_match_harmonic_balance_within_its_error() {
     assert!(eps > 0.05, "a nonlinear peak: ε = {eps}");
     let backbone = d.backbone(a);
     assert!(
-        (peak.mesh_frequency_ratio / backbone - 1.0).abs() < 0.05 * eps * eps + 2.0 * d.zeta.powi(2),
+        (peak.mesh_frequency_ratio / backbone - 1.0).abs()
+            < 0.05 * eps * eps + 2.0 * d.zeta.powi(2),
         "peak at Ω = {} with a = {a}, backbone {backbone}",
         peak.mesh_frequency_ratio
     );
@@ -239,11 +267,17 @@ fn multipliers_match_a_finite_difference_monodromy_of_rk4() {
             }
             let omega = p.mesh_frequency_ratio;
             let model = ForcedSystem::at_ratio(&mesh, omega, &s);
-            let m = period_map(&model, omega, b.period, p.poincare, &s).unwrap().monodromy;
+            let m = period_map(&model, omega, b.period, p.poincare, &s)
+                .unwrap()
+                .monodromy;
             let steps = (std::f64::consts::TAU / omega / 2e-5) as usize;
             let fd = finite_difference_monodromy(&model, omega, b.period, p.poincare, steps, 1e-5);
             let gap = multiplier_gap(m, fd);
-            assert!(gap < 1e-6, "Ω = {omega}, period {}: {m:?} vs {fd:?}, gap {gap:e}", b.period);
+            assert!(
+                gap < 1e-6,
+                "Ω = {omega}, period {}: {m:?} vs {fd:?}, gap {gap:e}",
+                b.period
+            );
             checked += 1;
             contact_loss += usize::from(p.min < 1.0);
             unstable += usize::from(!p.stable);
@@ -310,8 +344,8 @@ fn a_breakdown_ends_its_branch_with_a_step_collapse_and_the_others_go_on() {
         period: 3,
         point: [40.0, -40.0],
     };
-    let frf = frequency_response(&broken, &FrfSettings::default(), (0.5, 1.5), &[bogus], &[])
-        .unwrap();
+    let frf =
+        frequency_response(&broken, &FrfSettings::default(), (0.5, 1.5), &[bogus], &[]).unwrap();
     assert_eq!(frf.branches.len(), 1);
     let b = &frf.branches[0];
     assert_eq!(b.ends[1].kind, EndKind::StepCollapse);
@@ -337,22 +371,33 @@ fn a_breakdown_ends_its_branch_with_a_step_collapse_and_the_others_go_on() {
 fn an_empty_range_or_no_orbit_at_all_is_reported_not_a_panic() {
     let frf = frequency_response(&DUFFING, &FrfSettings::default(), (1.0, 1.0), &[], &[]).unwrap();
     assert!(frf.branches.is_empty());
-    assert!(frf.failures[0].message.contains("is empty"), "{:?}", frf.failures);
+    assert!(
+        frf.failures[0].message.contains("is empty"),
+        "{:?}",
+        frf.failures
+    );
     let broken = Broken(DUFFING, 0.0);
-    let frf = frequency_response(&broken, &FrfSettings::default(), (0.5, 1.5), &[], &[0.8]).unwrap();
+    let frf =
+        frequency_response(&broken, &FrfSettings::default(), (0.5, 1.5), &[], &[0.8]).unwrap();
     assert!(frf.branches.is_empty());
-    assert!(frf.failures[0].message.starts_with("no linear-regime orbit at the lowest speed"));
+    assert!(
+        frf.failures[0]
+            .message
+            .starts_with("no linear-regime orbit at the lowest speed")
+    );
     assert_eq!(
         frf.failures[1].message,
         "no periodic orbit was found between 0.5 and 1.5 rpm"
     );
     assert_eq!(frf.at[0].orbits.len(), 0);
-    assert!(FrfSettings {
-        step_min: 1.0,
-        ..FrfSettings::default()
-    }
-    .validate()
-    .is_err());
+    assert!(
+        FrfSettings {
+            step_min: 1.0,
+            ..FrfSettings::default()
+        }
+        .validate()
+        .is_err()
+    );
 }
 
 #[test]
@@ -368,8 +413,8 @@ fn the_response_is_identical_for_any_thread_count() {
             .build()
             .unwrap()
             .install(|| {
-                let frf = frequency_response(&mesh, &s, (0.8, 1.3), &[], &[0.9, 1.0, 1.1, 1.2])
-                    .unwrap();
+                let frf =
+                    frequency_response(&mesh, &s, (0.8, 1.3), &[], &[0.9, 1.0, 1.1, 1.2]).unwrap();
                 serde_json::to_string(&frf).unwrap()
             })
     };
