@@ -1,7 +1,8 @@
 //! Section 4: the dynamic response, RMS of x̄ = DTE/b against pinion speed. The paper's Fig. 3
 //! (cases A, B, C at the nominal load), Figs. 4 and 5 (cases D and E at their loads) and, for
 //! every other case with several loads, the same kind of figure; then the up/down continuation
-//! sweeps beside the perturbed start, which show the coexisting branches and the jumps.
+//! sweeps beside the perturbed start, which show the coexisting branches and the jumps. A case
+//! with a frequency response gets its branch curves instead (`frf.rs`).
 
 use crate::dynamics::{Branch, Initial, Sweep};
 use crate::report::{Axis, Dash, Figure, PALETTE, Section, Series};
@@ -172,6 +173,11 @@ pub(super) fn section(doc: &Doc) -> Option<Section> {
         if doc.same_profile_as(&c.name).is_some() {
             continue;
         }
+        // Its frequency response replaces the sweeps' curves.
+        if super::frf::has_frf(doc, &c.name) {
+            s = super::frf::case_blocks(doc, &c.name, s);
+            continue;
+        }
         let n_sweeps = c.result.loads.iter().filter(|l| l.sweep.is_some()).count();
         if n_sweeps < 2 {
             continue;
@@ -188,7 +194,7 @@ pub(super) fn section(doc: &Doc) -> Option<Section> {
             }
         }
     }
-    Some(s)
+    Some(super::frf::worst_stable_comparison(doc, s))
 }
 
 /// The paper's Fig. 3 (A, B, C at the nominal load) when the study has those cases, else every

@@ -6,7 +6,8 @@
 //! 2. the gear pair (`geometry.rs`): Table 2 beside the paper's values, the FE mesh;
 //! 3. static transmission error (`ste.rs`): STE and k(t) over the mesh cycle (eqs. 6–8), the
 //!    harmonics, the load sharing, a table per case and load;
-//! 4. dynamic response (`dynamics.rs`): the paper's Figs. 3–5, the up/down continuation;
+//! 4. dynamic response (`dynamics.rs`): the paper's Figs. 3–5, the up/down continuation, and
+//!    the frequency responses with stability (`frf.rs`);
 //! 5. optimization (`optimization.rs`): Table 4, convergence, the optimal relief;
 //! 6. manufacturing tolerances (`tolerance.rs`): Fig. 7, the k-chart, the probabilities;
 //! 7. comparison with the paper and timings (`comparison.rs`), which also writes the summary.
@@ -19,6 +20,7 @@
 
 mod comparison;
 mod dynamics;
+mod frf;
 mod geometry;
 mod optimization;
 mod run;

@@ -1,0 +1,544 @@
+//! Section 4's frequency responses: for each case with `frf: true`, per load, the branches of
+//! periodic orbits against speed (stable solid, unstable dashed, bifurcations marked, the
+//! perturbed-start points over them; the up/down sweeps keep their own figure), the speeds where the steady response
+//! jumps and where several stable responses coexist, a table of the bifurcations per case, and
+//! the worst-stable objective beside the perturbed-start one.
+
+use crate::dynamics::Sweep;
+use crate::dynamics::continuation::{BifurcationKind, EndKind, Frf};
+use crate::report::{Axis, Dash, Figure, Marker, PALETTE, Section, Series, Table};
+use crate::study::{CaseProfile, ObjectiveKind};
+
+use super::dynamics::speed_axis;
+use super::{Doc, GREY, and_list, finite_points, sig};
+
+/// Colour of the branches of period n: the palette in order, period 1 first.
+fn period_color(n: u32) -> crate::report::Rgb {
+    PALETTE[(n as usize - 1) % PALETTE.len()]
+}
+
+fn kind_text(k: BifurcationKind) -> &'static str {
+    match k {
+        BifurcationKind::Fold => "fold",
+        BifurcationKind::PeriodDoubling => "period doubling",
+        BifurcationKind::NeimarkSacker => "Neimark–Sacker",
+    }
+}
+
+fn kind_marker(k: BifurcationKind) -> Marker {
+    match k {
+        BifurcationKind::Fold => Marker::Triangle,
+        BifurcationKind::PeriodDoubling => Marker::Square,
+        BifurcationKind::NeimarkSacker => Marker::Circle,
+    }
+}
+
+/// The RMS of every stable orbit of `frf` at `rpm`: on each segment of two stable points that
+/// spans it, linearly interpolated.
+fn stable_at(frf: &Frf, rpm: f64) -> Vec<f64> {
+    let mut out = vec![];
+    for b in &frf.branches {
+        for w in b.points.windows(2) {
+            let (p, q) = (&w[0], &w[1]);
+            if p.stable && q.stable && (p.rpm - rpm) * (q.rpm - rpm) <= 0.0 && p.rpm != q.rpm {
+                out.push(p.rms + (rpm - p.rpm) / (q.rpm - p.rpm) * (q.rms - p.rms));
+            }
+        }
+    }
+    out
+}
+
+/// Speed ranges (first, last of `grid`) where at least two stable orbits coexist.
+fn coexistence(frf: &Frf, grid: &[f64]) -> Vec<(f64, f64)> {
+    let mut ranges: Vec<(f64, f64)> = vec![];
+    let mut open: Option<f64> = None;
+    let mut last = grid.first().copied().unwrap_or(0.0);
+    for &r in grid {
+        let many = stable_at(frf, r).len() >= 2;
+        match (many, open) {
+            (true, None) => open = Some(r),
+            (false, Some(a)) => {
+                ranges.push((a, last));
+                open = None;
+            }
+            _ => {}
+        }
+        last = r;
+    }
+    if let Some(a) = open {
+        ranges.push((a, last));
+    }
+    ranges
+}
+
+/// The folds and period doublings where a stable branch ends, with the direction of the speed
+/// sweep that jumps there: (rpm, kind, upward).
+fn jumps(frf: &Frf) -> Vec<(f64, BifurcationKind, bool)> {
+    let mut out = vec![];
+    for (bi, b) in frf.branches.iter().enumerate() {
+        for (i, p) in b.points.iter().enumerate() {
+            let Some(kind) = p.bifurcation else { continue };
+            let before = i.checked_sub(1).map(|k| &b.points[k]);
+            let after = b.points.get(i + 1);
+            let stable_side = match (before, after) {
+                (Some(a), Some(c)) if a.stable != c.stable => Some(if a.stable { a } else { c }),
+                _ => None,
+            };
+            let Some(s) = stable_side else { continue };
+            // A period doubling onto a stable doubled branch continues, it does not jump.
+            if kind == BifurcationKind::PeriodDoubling {
+                let smooth = frf
+                    .bifurcations
+                    .iter()
+                    .find(|f| f.branch == bi && f.rpm == p.rpm)
+                    .and_then(|f| f.doubled_branch)
+                    .and_then(|d| frf.branches.get(d))
+                    .is_some_and(|d| d.points.iter().take(3).any(|q| q.stable));
+                if smooth {
+                    continue;
+                }
+            }
+            out.push((p.rpm, kind, s.rpm < p.rpm));
+        }
+    }
+    out.sort_by(|a, b| a.0.total_cmp(&b.0));
+    out
+}
+
+/// The branch-curve figure of case `name` at `load` and its text.
+fn load_figure(
+    doc: &Doc,
+    name: &str,
+    load: &str,
+    frf: &Frf,
+    perturbed: Option<&Sweep>,
+) -> (String, Figure) {
+    let id = doc.id(&["frf", name, load]);
+    // A log axis: the small linear response at low speed and the high branches both show.
+    // Its range: every stable orbit and every perturbed-start point, unstable parts clipped.
+    let (mut top, mut bottom): (f64, f64) = (0.0, f64::INFINITY);
+    let mut include = |r: f64| {
+        if r > 0.0 && r.is_finite() {
+            top = top.max(r);
+            bottom = bottom.min(r);
+        }
+    };
+    for b in &frf.branches {
+        for p in b.points.iter().filter(|p| p.stable) {
+            include(p.rms);
+        }
+    }
+    if let Some(sw) = perturbed {
+        for (_, r) in finite_points(&sw.rpm, &sw.response.rms) {
+            include(r);
+        }
+    }
+    let (lo, hi) = if top > 0.0 {
+        (bottom / 1.5, top * 1.5)
+    } else {
+        (1e-3, 1.0)
+    };
+    let mut f = Figure::new(
+        id.clone(),
+        format!("Frequency response, case {name}, {}", doc.load_label(load)),
+        speed_axis(),
+        Axis::new("RMS of x̄ = DTE/b", "").log().range(lo, hi),
+    );
+    // One series per stretch of constant stability; the legend names each period once (on a
+    // stable stretch) and the dashes once, in a grey sample.
+    let mut runs: Vec<(u32, bool, Vec<(f64, f64)>)> = vec![];
+    for b in &frf.branches {
+        let mut run: Vec<(f64, f64)> = vec![];
+        let mut stable = b.points.first().is_some_and(|p| p.stable);
+        for p in &b.points {
+            if p.stable != stable && p.bifurcation.is_none() {
+                let join = *run.last().unwrap_or(&(p.rpm, p.rms));
+                if run.len() >= 2 {
+                    runs.push((b.period, stable, std::mem::take(&mut run)));
+                }
+                run = vec![join];
+                stable = p.stable;
+            }
+            run.push((p.rpm, p.rms));
+        }
+        if run.len() >= 2 {
+            runs.push((b.period, stable, run));
+        }
+    }
+    runs.sort_by_key(|(period, stable, _)| (*period, !*stable));
+    let mut named: Vec<u32> = vec![];
+    for (period, stable, points) in runs {
+        let label = if !stable || named.contains(&period) {
+            String::new()
+        } else {
+            named.push(period);
+            format!("period {period}")
+        };
+        f = f.with_series(
+            Series::line(label, points)
+                .color(period_color(period))
+                .dash(if stable { Dash::Solid } else { Dash::Dashed })
+                .width(if stable { 2 } else { 1 }),
+        );
+    }
+    if frf
+        .branches
+        .iter()
+        .any(|b| b.points.iter().any(|p| !p.stable))
+    {
+        // A legend sample of the unstable dash, drawn on a point of the first branch.
+        let at = frf.branches[0].points[0].clone();
+        f = f.with_series(
+            Series::line(
+                "unstable (any period)",
+                vec![(at.rpm, at.rms), (at.rpm, at.rms)],
+            )
+            .color(GREY)
+            .dash(Dash::Dashed)
+            .width(1),
+        );
+    }
+    if let Some(p) = perturbed {
+        f = f.with_series(
+            Series::markers("perturbed start", finite_points(&p.rpm, &p.response.rms))
+                .color(GREY)
+                .marker(Marker::Cross),
+        );
+    }
+    for kind in [
+        BifurcationKind::Fold,
+        BifurcationKind::PeriodDoubling,
+        BifurcationKind::NeimarkSacker,
+    ] {
+        let points: Vec<(f64, f64)> = frf
+            .bifurcations
+            .iter()
+            .filter(|b| b.kind == kind)
+            .map(|b| (b.rpm, b.rms))
+            .collect();
+        if !points.is_empty() {
+            f = f.with_series(
+                Series::markers(kind_text(kind), points)
+                    .color(PALETTE[6])
+                    .marker(kind_marker(kind)),
+            );
+        }
+    }
+    let max_amplitude = frf.settings.max_amplitude;
+    f = f.caption(format!(
+        "Case {name} at {}: the periodic orbits computed by shooting and pseudo-arclength \
+         continuation in speed, their RMS of x̄ against pinion speed, coloured by period in mesh \
+         periods; solid where stable (both Floquet multipliers inside the unit circle), dashed \
+         where unstable. Triangles mark folds (a multiplier at +1: a branch turns back), \
+         squares period doublings (a multiplier at −1). The grey crosses are the perturbed-start \
+         sweep: each periodic one lies on a stable branch. Branches end at the speed range, \
+         where they close on themselves or rejoin another, or where the amplitude exceeds {} \
+         half backlashes (the model's range); the RMS axis is logarithmic and cuts off the \
+         unstable parts beyond the stable responses.",
+        doc.load_label(load),
+        sig(max_amplitude, 2)
+    ));
+    let text = load_text(&id, frf, perturbed);
+    (text, f)
+}
+
+/// The findings at one load: branches, jumps, coexistence, where the perturbed start lands.
+fn load_text(id: &str, frf: &Frf, perturbed: Option<&Sweep>) -> String {
+    let mut periods: Vec<u32> = frf.branches.iter().map(|b| b.period).collect();
+    periods.sort_unstable();
+    periods.dedup();
+    let count = |k: BifurcationKind| frf.bifurcations.iter().filter(|b| b.kind == k).count();
+    let mut text = format!(
+        "[[fig:{id}]] shows {} branches of period {} with {} folds and {} period doublings",
+        frf.branches.len(),
+        and_list(&periods.iter().map(|p| p.to_string()).collect::<Vec<_>>()),
+        count(BifurcationKind::Fold),
+        count(BifurcationKind::PeriodDoubling),
+    );
+    let ns = count(BifurcationKind::NeimarkSacker);
+    text += &if ns > 0 {
+        format!(" and {ns} Neimark–Sacker points.")
+    } else {
+        " (no Neimark–Sacker point: by Liouville's formula a complex pair of multipliers has \
+         modulus e^{−ζT} < 1)."
+            .to_string()
+    };
+    let isolas = frf
+        .branches
+        .iter()
+        .filter(|b| b.ends.iter().all(|e| e.kind == EndKind::Closed))
+        .count();
+    if isolas > 0 {
+        text += &format!(" {isolas} of the branches are closed loops (isolas).");
+    }
+    let j = jumps(frf);
+    let list = |up: bool| -> Vec<String> {
+        let mut v: Vec<String> = j
+            .iter()
+            .filter(|x| x.2 == up)
+            .map(|(r, k, _)| format!("{} rpm ({})", sig(*r, 4), kind_text(*k)))
+            .collect();
+        // A vertical stretch (a period doubling of a linear regime) folds twice at one speed.
+        v.dedup();
+        v
+    };
+    let (up, down) = (list(true), list(false));
+    if !up.is_empty() || !down.is_empty() {
+        text += &format!(
+            " A slow speed-up leaves a stable branch, and so jumps, at {}; a slow run-down at {}.",
+            if up.is_empty() {
+                "no speed".to_string()
+            } else {
+                and_list(&up)
+            },
+            if down.is_empty() {
+                "no speed".to_string()
+            } else {
+                and_list(&down)
+            }
+        );
+    }
+    let grid: Vec<f64> = (0..=400)
+        .map(|i| frf.rpm_min + (frf.rpm_max - frf.rpm_min) * i as f64 / 400.0)
+        .collect();
+    let co = coexistence(frf, &grid);
+    if co.is_empty() {
+        text += " At no speed do two stable periodic responses coexist.";
+    } else {
+        let width: f64 = co.iter().map(|(a, b)| b - a).sum();
+        text += &format!(
+            " Two or more stable periodic responses coexist over {} % of the range: {}.",
+            sig(100.0 * width / (frf.rpm_max - frf.rpm_min), 2),
+            and_list(
+                &co.iter()
+                    .map(|(a, b)| format!("{}–{} rpm", sig(*a, 3), sig(*b, 3)))
+                    .collect::<Vec<_>>()
+            )
+        );
+    }
+    if let Some(p) = perturbed {
+        let (mut highest, mut other, mut several) = (0, 0, 0);
+        for (i, &r) in p.rpm.iter().enumerate() {
+            let Some(x) = p.response.rms[i] else { continue };
+            let s = stable_at(frf, r);
+            if s.len() < 2 {
+                continue;
+            }
+            several += 1;
+            let top = s.iter().copied().fold(f64::MIN, f64::max);
+            if (x - top).abs() <= 0.01 * top {
+                highest += 1;
+            } else {
+                other += 1;
+            }
+        }
+        if several > 0 {
+            text += &format!(
+                " Where they coexist, the perturbed start lands on the highest one at {highest} \
+                 of {several} speeds and on a lower one at {other}."
+            );
+        }
+    }
+    text += &format!(
+        " Liouville's identity det M = e^{{−2nζT}} holds at every computed point to {} \
+         (relative).",
+        sig(frf.liouville_max_rel_error, 2)
+    );
+    if !frf.failures.is_empty() {
+        text += &format!(
+            " Numerical failures, each confined to its branch: {}.",
+            frf.failures
+                .iter()
+                .map(|f| f.message.clone())
+                .collect::<Vec<_>>()
+                .join("; ")
+        );
+    }
+    text
+}
+
+/// The table of every bifurcation of case `name` at its loads.
+fn bifurcation_table(doc: &Doc, name: &str, frfs: &[(String, &Frf)]) -> Option<Table> {
+    if frfs.iter().all(|(_, f)| f.bifurcations.is_empty()) {
+        return None;
+    }
+    let mut t = Table::new(
+        doc.id(&["bifurcations", name]),
+        format!(
+            "Bifurcations of the periodic orbits of case {name} by load and speed: kind, branch \
+             (and its period in mesh periods), pinion speed, mesh frequency ratio Ω = ω_m/ω_n, \
+             RMS of x̄ and the Floquet multipliers there."
+        ),
+        vec![
+            "Load".into(),
+            "Kind".into(),
+            "Branch (period)".into(),
+            "Speed (rpm)".into(),
+            "Ω".into(),
+            "RMS".into(),
+            "Multipliers".into(),
+        ],
+    );
+    for (load, f) in frfs {
+        let mut rows: Vec<_> = f.bifurcations.iter().collect();
+        rows.sort_by(|a, b| a.rpm.total_cmp(&b.rpm));
+        for b in rows {
+            let mu: Vec<String> = b
+                .multipliers
+                .iter()
+                .map(|m| {
+                    if m[1] == 0.0 {
+                        sig(m[0], 4)
+                    } else {
+                        format!("{} ± {}i", sig(m[0], 3), sig(m[1].abs(), 3))
+                    }
+                })
+                .collect();
+            let mu = if b.multipliers[0][1] != 0.0 {
+                mu[0].clone()
+            } else {
+                mu.join(", ")
+            };
+            t = t.row(vec![
+                load.clone(),
+                kind_text(b.kind).into(),
+                format!("{} ({})", b.branch, f.branches[b.branch].period),
+                sig(b.rpm, 5),
+                sig(b.mesh_frequency_ratio, 4),
+                sig(b.rms, 3),
+                mu,
+            ]);
+        }
+    }
+    Some(t)
+}
+
+/// Whether case `name` has a frequency response at some load.
+pub(super) fn has_frf(doc: &Doc, name: &str) -> bool {
+    doc.result(name)
+        .is_some_and(|r| r.loads.iter().any(|l| l.frf.is_some()))
+}
+
+/// The frequency-response figures, texts and bifurcation table of case `name`, added to `s`.
+pub(super) fn case_blocks(doc: &Doc, name: &str, mut s: Section) -> Section {
+    let Some(r) = doc.result(name) else { return s };
+    let mut frfs: Vec<(String, &Frf)> = vec![];
+    for l in &r.loads {
+        let Some(frf) = &l.frf else { continue };
+        let (text, fig) = load_figure(doc, name, &l.name, frf, l.sweep.as_ref());
+        s = s.text(text).figure(fig);
+        frfs.push((doc.load_label(&l.name), frf));
+    }
+    if let Some(t) = bifurcation_table(doc, name, &frfs) {
+        s = s
+            .text(format!(
+                "[[tab:{}]] lists the bifurcations of case {name}.",
+                t.id
+            ))
+            .table(t);
+    }
+    s
+}
+
+/// The optimizations of the worst stable response beside those of the perturbed-start
+/// response over the same loads: their designs and both objectives, and whether the optimum
+/// changes.
+pub(super) fn worst_stable_comparison(doc: &Doc, mut s: Section) -> Section {
+    let objective_of = |c: &str| match &doc.study.case(c)?.profile {
+        CaseProfile::Optimize { objective, .. } => doc.study.objectives.get(objective),
+        _ => None,
+    };
+    for c in doc.cases() {
+        let Some(worst) =
+            objective_of(&c.name).filter(|o| o.kind == ObjectiveKind::DteRmsWorstStable)
+        else {
+            continue;
+        };
+        let Some(base) = doc.cases().find(|o| {
+            objective_of(&o.name)
+                .is_some_and(|b| b.kind == ObjectiveKind::DteRmsMean && b.loads == worst.loads)
+        }) else {
+            continue;
+        };
+        let Some(mean_obj) = objective_of(&base.name) else {
+            continue;
+        };
+        let value =
+            |case: &str, o: &str| doc.result(case).and_then(|r| r.objectives.get(o).copied());
+        let (e, w) = (&base.name, &c.name);
+        let (e_mean, e_worst) = (value(e, &mean_obj.name), value(e, &worst.name));
+        let (w_mean, w_worst) = (value(w, &mean_obj.name), value(w, &worst.name));
+        let mut t = Table::new(
+            doc.id(&["worst-stable", w]),
+            format!(
+                "Case {w} optimizes the worst stable response ({}), case {e} the perturbed-start \
+                 response ({}); both objectives on both optima (RMS of x̄), and the relief \
+                 found (pinion, gear).",
+                worst.name, mean_obj.name
+            ),
+            vec![
+                "Case".into(),
+                format!("{} (perturbed start)", mean_obj.name),
+                format!("{} (worst stable)", worst.name),
+                "Tip relief (µm)".into(),
+                "Root relief (µm)".into(),
+                "Optimizer evaluations".into(),
+            ],
+        );
+        let opt = |v: Option<f64>| v.map_or("–".into(), |v| sig(v, 4));
+        for (case, m, wv) in [(e, e_mean, e_worst), (w, w_mean, w_worst)] {
+            let r = &doc.case(case).expect("ran").relief;
+            let evals = doc
+                .result(case)
+                .and_then(|x| x.optimization.as_ref())
+                .map_or("–".into(), |o| o.evaluations.to_string());
+            t = t.row(vec![
+                case.clone(),
+                opt(m),
+                opt(wv),
+                format!(
+                    "{} / {}",
+                    sig(r[0].tip_magnitude * 1e6, 3),
+                    sig(r[1].tip_magnitude * 1e6, 3)
+                ),
+                format!(
+                    "{} / {}",
+                    sig(r[0].root_magnitude * 1e6, 3),
+                    sig(r[1].root_magnitude * 1e6, 3)
+                ),
+                evals,
+            ]);
+        }
+        let answer = match (e_worst, w_worst, e_mean, w_mean) {
+            (Some(ew), Some(ww), Some(em), Some(wm)) => {
+                let changes = ww < ew * (1.0 - 1e-3);
+                format!(
+                    " {}: on case {w}'s design the worst stable response averages {} against \
+                     {} on case {e}'s ({} %), while its perturbed-start response averages {} \
+                     against {}.",
+                    if changes {
+                        "Optimizing the worst stable response changes the optimum"
+                    } else {
+                        "Optimizing the worst stable response does not find a better design"
+                    },
+                    sig(ww, 3),
+                    sig(ew, 3),
+                    sig(100.0 * (ww / ew - 1.0), 2),
+                    sig(wm, 3),
+                    sig(em, 3)
+                )
+            }
+            _ => String::new(),
+        };
+        s = s
+            .text(format!(
+                "[[tab:{}]]: the objective `{}` averages over the speeds the largest RMS among the \
+                 stable responses at each speed (the stable orbits of a coarser frequency \
+                 response and the attractors of the perturbed-start sweep), which no transient \
+                 decides.{answer}",
+                t.id, worst.name
+            ))
+            .table(t);
+    }
+    s
+}
