@@ -198,6 +198,16 @@ struct Resolved<'a, M: OdeModel> {
     model: &'a M,
     /// Largest ωh per step.
     y: f64,
+    /// The last few coefficients frozen, by time: the variational equations need those of
+    /// RADAU5's stage times, which it has just frozen (equal up to rounding of t + c_i h).
+    cache: std::cell::RefCell<FreezeCache<M::Frozen>>,
+}
+
+/// A round-robin memory of frozen coefficients.
+struct FreezeCache<F> {
+    times: [f64; 4],
+    values: [Option<F>; 4],
+    next: usize,
 }
 
 /// ωh per step for a map of duration `duration` with frequencies up to `omega`, for a
@@ -222,7 +232,19 @@ fn jacobian_radius<M: OdeModel>(model: &M, at: &M::Frozen, y: State) -> f64 {
 impl<M: OdeModel> OdeModel for Resolved<'_, M> {
     type Frozen = M::Frozen;
     fn freeze(&self, t: f64) -> M::Frozen {
-        self.model.freeze(t)
+        let mut c = self.cache.borrow_mut();
+        let close = 4.0 * f64::EPSILON * t.abs().max(1.0);
+        for k in 0..4 {
+            if let Some(v) = c.values[k]
+                && (c.times[k] - t).abs() <= close
+            {
+                return v;
+            }
+        }
+        let v = self.model.freeze(t);
+        let k = c.next;
+        (c.times[k], c.values[k], c.next) = (t, Some(v), (k + 1) % 4);
+        v
     }
     fn rhs(&self, at: &M::Frozen, y: State) -> State {
         self.model.rhs(at, y)
@@ -292,36 +314,138 @@ impl<M: OdeModel> StepObserver for Variational<'_, M> {
             jac[i] = self.model.jacobian(&at, y);
             f[i] = self.model.rhs(&at, y);
         }
-        // K = I − h (A ⊗ I) diag(J_j); right-hand sides h (A ⊗ I) [J_j e_0, J_j e_1, −f_j/Ω].
-        let mut k = [[0.0; 6]; 6];
-        let mut r = [[0.0; 3]; 6];
-        for i in 0..3 {
-            for a in 0..2 {
-                let row = 2 * i + a;
-                k[row][row] = 1.0;
-                for j in 0..3 {
-                    let ha = h * A[i][j];
-                    for b in 0..2 {
-                        k[row][2 * j + b] -= ha * jac[j][a][b];
-                        r[row][b] += ha * jac[j][a][b];
-                    }
-                    r[row][2] -= ha * f[j][a] * self.inv_omega;
-                }
-            }
-        }
-        let Some(z) = solve6(k, r) else {
+        let Some((s, q)) = step_derivatives(h, &jac, &f, self.inv_omega) else {
             self.singular = true;
             return;
         };
-        // Step propagator S = I + ΔZ₃ (rows 4, 5) and forcing q.
-        let s = [[1.0 + z[4][0], z[4][1]], [z[5][0], 1.0 + z[5][1]]];
-        let q = [z[4][2], z[5][2]];
         self.phi = mul(s, self.phi);
         self.w = [
             s[0][0] * self.w[0] + s[0][1] * self.w[1] + q[0],
             s[1][0] * self.w[0] + s[1][1] * self.w[1] + q[1],
         ];
     }
+}
+
+/// The propagator S and forcing term q of one step of length h from the stage Jacobians and
+/// right-hand sides (module doc): the 6×6 collocation system
+/// (I − h (A ⊗ I) diag(J_j)) ΔZ = h (A ⊗ I) [J_j e₀, J_j e₁, −f_j/Ω], S = I + ΔZ₃, q = ΔZ₃ of
+/// the last column.
+///
+/// For a second-order system (J = [[0, 1], [g_x, g_v]] at every stage, as x̄' = v̄ makes it) the
+/// first components eliminate, p = hA(φ₂𝟙 + q + b₁), and the second solve the 3×3 system
+/// (I − hA G_v − h² A G_x A) q = hA[G_x(φ₁𝟙 + hA(φ₂𝟙 + b₁)) + G_v φ₂𝟙 + b₂] (G = diag over the
+/// stages): the same solution at a sixth of the cost. Otherwise the 6×6 system is solved.
+fn step_derivatives(
+    h: f64,
+    jac: &[Mat2; 3],
+    f: &[State; 3],
+    inv_omega: f64,
+) -> Option<(Mat2, State)> {
+    let b: [State; 3] = f.map(|fj| [-fj[0] * inv_omega, -fj[1] * inv_omega]);
+    if jac.iter().all(|j| j[0] == [0.0, 1.0]) {
+        second_order_step(h, jac, &b)
+    } else {
+        general_step(h, jac, &b)
+    }
+}
+
+/// [`step_derivatives`] of a second-order system, `b` = −f/Ω at the stages (plain loops: this
+/// runs once per accepted step).
+fn second_order_step(h: f64, jac: &[Mat2; 3], b: &[State; 3]) -> Option<(Mat2, State)> {
+    let mut ha = [[0.0; 3]; 3];
+    let (mut gx, mut gv) = ([0.0; 3], [0.0; 3]);
+    for i in 0..3 {
+        gx[i] = jac[i][1][0];
+        gv[i] = jac[i][1][1];
+        for j in 0..3 {
+            ha[i][j] = h * A[i][j];
+        }
+    }
+    let mut k = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            let mut m = 0.0;
+            for l in 0..3 {
+                m += ha[i][l] * gx[l] * ha[l][j];
+            }
+            k[i][j] = if i == j { 1.0 } else { 0.0 } - ha[i][j] * gv[j] - m;
+        }
+    }
+    let inv = invert3(k)?;
+    let apply = |m: &[[f64; 3]; 3], v: &[f64; 3]| -> [f64; 3] {
+        let mut out = [0.0; 3];
+        for i in 0..3 {
+            out[i] = m[i][0] * v[0] + m[i][1] * v[1] + m[i][2] * v[2];
+        }
+        out
+    };
+    // Column (φ₁, φ₂, b): the increments (p₃, q₃) of the last stage.
+    let column = |phi: State, with_b: bool| -> State {
+        let (mut v, mut w) = ([0.0; 3], [0.0; 3]);
+        for j in 0..3 {
+            v[j] = phi[1] + if with_b { b[j][0] } else { 0.0 };
+        }
+        let inner = apply(&ha, &v);
+        for j in 0..3 {
+            w[j] =
+                gx[j] * (phi[0] + inner[j]) + gv[j] * phi[1] + if with_b { b[j][1] } else { 0.0 };
+        }
+        let q = apply(&inv, &apply(&ha, &w));
+        for j in 0..3 {
+            v[j] = phi[1] + q[j] + if with_b { b[j][0] } else { 0.0 };
+        }
+        let p = apply(&ha, &v);
+        [p[2], q[2]]
+    };
+    let c0 = column([1.0, 0.0], false);
+    let c1 = column([0.0, 1.0], false);
+    let cw = column([0.0, 0.0], true);
+    Some(([[1.0 + c0[0], c1[0]], [c0[1], 1.0 + c1[1]]], cw))
+}
+
+/// [`step_derivatives`] by the full 6×6 system, `b` = −f/Ω at the stages.
+fn general_step(h: f64, jac: &[Mat2; 3], b: &[State; 3]) -> Option<(Mat2, State)> {
+    let mut k = [[0.0; 6]; 6];
+    let mut r = [[0.0; 3]; 6];
+    for i in 0..3 {
+        for a in 0..2 {
+            let row = 2 * i + a;
+            k[row][row] = 1.0;
+            for j in 0..3 {
+                let ha = h * A[i][j];
+                for c in 0..2 {
+                    k[row][2 * j + c] -= ha * jac[j][a][c];
+                    r[row][c] += ha * jac[j][a][c];
+                }
+                r[row][2] += ha * b[j][a];
+            }
+        }
+    }
+    let z = solve6(k, r)?;
+    Some((
+        [[1.0 + z[4][0], z[4][1]], [z[5][0], 1.0 + z[5][1]]],
+        [z[4][2], z[5][2]],
+    ))
+}
+
+/// The inverse of a 3×3 matrix by cofactors; `None` when singular.
+fn invert3(m: [[f64; 3]; 3]) -> Option<[[f64; 3]; 3]> {
+    let c = |i: usize, j: usize| {
+        let (r0, r1) = ((i + 1) % 3, (i + 2) % 3);
+        let (c0, c1) = ((j + 1) % 3, (j + 2) % 3);
+        m[r0][c0] * m[r1][c1] - m[r0][c1] * m[r1][c0]
+    };
+    let det = m[0][0] * c(0, 0) + m[0][1] * c(0, 1) + m[0][2] * c(0, 2);
+    if !(det.is_finite() && det != 0.0) {
+        return None;
+    }
+    let mut inv = [[0.0; 3]; 3];
+    for (i, row) in inv.iter_mut().enumerate() {
+        for (j, v) in row.iter_mut().enumerate() {
+            *v = c(j, i) / det;
+        }
+    }
+    Some(inv)
 }
 
 /// 2×2 product.
@@ -415,6 +539,11 @@ pub fn period_map<M: OdeModel>(
     let model = &Resolved {
         model,
         y: max_oscillation_step(scale, period * n as f64, s.liouville_target),
+        cache: std::cell::RefCell::new(FreezeCache {
+            times: [f64::NAN; 4],
+            values: [None; 4],
+            next: 0,
+        }),
     };
     let mut integ = Radau5::new(settings, 0.0, x0).map_err(fail)?;
     let mut v = Variational {
@@ -522,3 +651,37 @@ pub static PROBE_BUCKETS: [std::sync::atomic::AtomicU64; 30] =
     [const { std::sync::atomic::AtomicU64::new(0) }; 30];
 pub static PROBE_REFINES: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
 pub static PROBE_LOCATE: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_second_order_elimination_solves_the_same_collocation_system() {
+        // Stage Jacobians of a second-order system and an arbitrary forcing.
+        let jac = [
+            [[0.0, 1.0], [-1.3, -0.02]],
+            [[0.0, 1.0], [-0.2, -0.05]],
+            [[0.0, 1.0], [-2.1, 0.01]],
+        ];
+        let b = [[0.3, -0.7], [-0.1, 0.4], [0.25, 0.05]];
+        for h in [1e-4, 0.05, 0.4] {
+            let (s1, q1) = second_order_step(h, &jac, &b).unwrap();
+            let (s2, q2) = general_step(h, &jac, &b).unwrap();
+            for i in 0..2 {
+                assert!((q1[i] - q2[i]).abs() < 1e-14, "h {h}: {q1:?} {q2:?}");
+                for j in 0..2 {
+                    assert!((s1[i][j] - s2[i][j]).abs() < 1e-14, "h {h}: {s1:?} {s2:?}");
+                }
+            }
+        }
+        let m = [[2.0, -1.0, 0.5], [0.3, 1.0, -0.2], [1.0, 0.0, 3.0]];
+        let inv = invert3(m).unwrap();
+        for i in 0..3 {
+            for j in 0..3 {
+                let e: f64 = (0..3).map(|k| m[i][k] * inv[k][j]).sum();
+                assert!((e - f64::from(u8::from(i == j))).abs() < 1e-14);
+            }
+        }
+    }
+}
