@@ -1,7 +1,10 @@
 //! Benchmarks of the stages as the pipeline calls them on the paper's study (default mesh):
 //! one GA generation of case D (50 designs × 3 loads × 15 positions), one design of case E's
 //! objective (3 loads × a 50-speed sweep), one 200-speed sweep of case A, one Monte-Carlo sample
-//! of case F. Run: `cargo bench --bench pipeline`.
+//! of case F; the frequency response of case A at the nominal load on one core (given its
+//! sweeps, and with them) and one design of case E_worst's objective. Run:
+//! `cargo bench --bench pipeline` (the frequency responses alone: `cargo bench --bench pipeline
+//! -- frf`).
 
 use std::hint::black_box;
 
@@ -87,6 +90,60 @@ fn bench(c: &mut Criterion) {
     };
     g.bench_function("monte_carlo_one_sample", |b| {
         b.iter(|| black_box(mc.run("nominal", None, &|| ())))
+    });
+    g.finish();
+    frf(c, &study, &engine);
+}
+
+/// The frequency response of case A at 470 N m over 500–25 000 rpm with every branch the
+/// procedure finds, on one core: from the study's perturbed-start and up/down sweeps (as
+/// `spurlab run` has them), and including those sweeps (as `spurlab frf` runs them); one design
+/// of case E_worst's objective (3 loads, 2 cores).
+fn frf(c: &mut Criterion, study: &Study, engine: &Engine) {
+    use spurlab::dynamics::continuation::gear_frf;
+    use spurlab::dynamics::{Initial, SweepSettings};
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let a = study.relief_box.unmodified();
+    let ste = engine.ste(&a, study.loads[0].torque).unwrap();
+    let mesh = engine.mesh(&ste, Vec::new()).unwrap();
+    let s = study.dynamics.sweep;
+    let cont = SweepSettings {
+        initial: Initial::Continuation,
+        ..s
+    };
+    let (perturbed, continuation) = (
+        engine.sweep(&ste, &s).unwrap(),
+        engine.sweep(&ste, &cont).unwrap(),
+    );
+    let mut g = c.benchmark_group("frf");
+    g.sample_size(10);
+    g.bench_function("case_a_nominal_from_its_sweeps_1_core", |b| {
+        b.iter(|| {
+            one.install(|| {
+                black_box(
+                    gear_frf(
+                        &mesh,
+                        &study.dynamics.frf,
+                        &[&perturbed, &continuation],
+                        &[],
+                    )
+                    .unwrap(),
+                )
+            })
+        })
+    });
+    g.bench_function("case_a_nominal_with_its_sweeps_1_core", |b| {
+        b.iter(|| {
+            one.install(|| black_box(engine.frf(&ste, &study.dynamics.frf, &s, &[], &[]).unwrap()))
+        })
+    });
+    let worst = &study.objectives["dte_worst_loads"];
+    let paper_e = fixed(study, "E_paper");
+    g.bench_function("objective_case_e_worst_one_design", |b| {
+        b.iter(|| black_box(engine.objective(worst, &paper_e).unwrap()))
     });
     g.finish();
 }

@@ -93,7 +93,7 @@ objectives:
     kind: dte_rms_worst_stable
     loads: [nominal, p66, p33]
     sweep: {speeds: 50, rtol: 1.0e-6, atol: 1.0e-8}   # case E's sweep: its attractors seed the FRF and count among the stable responses
-    frf: {rtol: 1.0e-6, atol: 1.0e-8, newton_tol: 1.0e-5, step_initial: 0.05, step_max: 0.5, max_turn_deg: 30, liouville_target: 1.0e-5, layer_step: 2.0}   # a coarser FRF for the optimizer (same objective to 1e-3 on case A)
+    frf: {rtol: 1.0e-6, atol: 1.0e-8, newton_tol: 1.0e-5, step_initial: 0.05, step_max: 0.5, max_turn_deg: 30, liouville_target: 1.0e-5, layer_step: 2.0, max_period: 4, max_switch_period: 2}   # a coarser FRF for the optimizer (BENCHMARKS.md)
     title: "largest DTE RMS among the stable responses, averaged over 500-25000 rpm and three loads (case E_worst)"
 
 optimizers:
@@ -113,7 +113,7 @@ optimizers:
   ga_worst:                             # Table 3 with fewer generations: one design of dte_worst_loads costs an FRF per load (BENCHMARKS.md)
     method: ga
     n_pop: 50
-    n_iter: 8
+    n_iter: 6
     p_c: 1.0
     p_m: 0.4
     c_mult: 1.5

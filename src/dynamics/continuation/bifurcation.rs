@@ -75,7 +75,6 @@ fn locate<S: ForcedSystem>(
     let mut side = 0i8;
     for _ in 0..30 {
         let c = (fa * b - fb * a) / (fa - fb);
-        super::shooting::PROBE_LOCATE.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let Ok((orbit, _)) = correct(system, from.orbit.period, from.u(), t, c, s) else {
             break;
         };

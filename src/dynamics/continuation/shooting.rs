@@ -564,10 +564,6 @@ pub fn period_map<M: OdeModel>(
     if v.singular {
         return Err(ShootingError::SingularStep { omega });
     }
-    PROBE_STEPS.fetch_add(integ.stats().steps, std::sync::atomic::Ordering::Relaxed);
-    PROBE_BUCKETS[((omega * 10.0) as usize).min(29)]
-        .fetch_add(integ.stats().steps, std::sync::atomic::Ordering::Relaxed);
-    PROBE_EVALS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     Ok(PeriodMap {
         iterates,
         monodromy: v.phi,
@@ -617,7 +613,7 @@ pub fn refine<S: ForcedSystem>(
     s: &FrfSettings,
 ) -> Result<Orbit, ShootingError> {
     let (tol, max_iterations) = (s.newton_tol, s.newton_iterations);
-    PROBE_REFINES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+
     let model = system.at_ratio(omega, s);
     let mut x = x0;
     let mut step = f64::INFINITY;
@@ -644,13 +640,6 @@ pub fn refine<S: ForcedSystem>(
         tol,
     })
 }
-
-pub static PROBE_STEPS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-pub static PROBE_EVALS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-pub static PROBE_BUCKETS: [std::sync::atomic::AtomicU64; 30] =
-    [const { std::sync::atomic::AtomicU64::new(0) }; 30];
-pub static PROBE_REFINES: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-pub static PROBE_LOCATE: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
 
 #[cfg(test)]
 mod tests {
