@@ -9,19 +9,20 @@
 //!   Jacobian, internal numerical differentiation), and Newton's method on Pⁿ(x) − x = 0;
 //! * [`floquet`]: multipliers, stability, the fold / period-doubling / Neimark–Sacker test
 //!   functions and Liouville's check det M = e^{−2nζT};
-//! * [`arclength`](self#modules): pseudo-arclength continuation in Ω through folds, with an
-//!   adaptive step;
+//! * `arclength`: pseudo-arclength continuation in Ω through folds, with an adaptive step;
 //! * [`bifurcation`]: location of the bifurcations by regula falsi along the step, and the switch
 //!   onto the doubled branch at a period doubling;
 //! * [`frf`]: the whole procedure (starts from the linear orbit at the lowest speed, from
 //!   period doublings and from the sweeps' periodic attractors), the orbits at asked speeds,
 //!   and the worst stable response ([`worst_stable_mean`]) for the optimizer.
 //!
-//! Why shooting on RADAU5 and not collocation: the state has two components and the orbits of
-//! interest have up to 8 mesh periods with contact transitions 10⁻⁴ wide in x̄ (λb ≈ 1.6·10⁴);
-//! the adaptive steps of the sweeps' integrator resolve those transitions where they happen,
-//! which a collocation mesh would have to adapt to by itself, and one map evaluation is one
-//! integration of the 2-state system with a 6×6 linear solve per step for the derivatives.
+//! Why shooting on RADAU5 and not collocation (AUTO's orthogonal collocation on a mesh of the
+//! period): the state has two components and the orbits of interest have up to 8 mesh periods
+//! with contact transitions 10⁻⁴ wide in x̄ (λb ≈ 1.6·10⁴) whose times move with the orbit. The
+//! adaptive steps of the sweeps' integrator go where those transitions are, which a collocation
+//! mesh would have to re-adapt at every continuation step; one map evaluation is one
+//! integration of the 2-state system with a 3×3 linear solve per step for the derivatives, and
+//! the sweeps and the branches share one integrator and one definition of the RMS.
 //!
 //! # References
 //! * R. Seydel, *Practical Bifurcation and Stability Analysis*, 3rd ed., Springer 2010.

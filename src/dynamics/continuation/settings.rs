@@ -6,7 +6,7 @@ use crate::dynamics::DynamicsError;
 use crate::dynamics::ode::IntegratorSettings;
 
 /// Settings of the shooting, the continuation and the branch switching. Lengths along a
-/// branch are Euclidean in (x̄, x̄', Ω) on the Poincaré section.
+/// branch are Euclidean in (x̄, x̄', 10 Ω) on the Poincaré section (see `arclength`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FrfSettings {
@@ -56,11 +56,10 @@ pub struct FrfSettings {
 
 impl Default for FrfSettings {
     /// RADAU5 at rtol = 1e-9, atol = 1e-11, 10⁶ steps per map, det M to 3·10⁻⁹ per map,
-    /// contact layers in steps of Δa ≤ 0.5; Newton to 1e-7 in at most
-    /// 8 evaluations; arclength steps from 10⁻² in [10⁻⁷, 0.05] with at most 20° of turn and 0.4 of
-    /// multiplier change;
-    /// periods up to 8, branch switching up to period 4; 5000 points per branch; branch switching at 10⁻² from the
-    /// period-doubling point; branches end at an amplitude of 5.
+    /// contact layers in steps of Δa ≤ 0.5; Newton to 1e-7 in at most 8 evaluations;
+    /// arclength steps from 0.02 in [10⁻⁷, 0.2] with at most 20° of turn and 0.4 of
+    /// multiplier change; periods up to 8, branch switching up to period 4 at 10⁻² from the
+    /// period-doubling point; 5000 points per branch; branches end at an amplitude of 5.
     fn default() -> Self {
         Self {
             rtol: 1e-9,
