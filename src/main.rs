@@ -22,6 +22,39 @@ enum Command {
         /// The study file (YAML).
         study: PathBuf,
     },
+    /// Write a commented study for a pair given by a few numbers; everything else is derived.
+    Init {
+        /// The study file to write (YAML).
+        study: PathBuf,
+        /// Teeth of the pinion and the gear, e.g. 20,40.
+        #[arg(long, value_delimiter = ',', required = true)]
+        teeth: Vec<u32>,
+        /// Module (mm).
+        #[arg(long)]
+        module: f64,
+        /// Pressure angle (deg).
+        #[arg(long, default_value_t = 20.0)]
+        pressure_angle: f64,
+        /// Profile shift coefficients of the pinion and the gear, e.g. 0.3,0.1 (default: none,
+        /// or from the center distance).
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+        shift: Option<Vec<f64>>,
+        /// Operating center distance (mm) (default: the zero-backlash distance of the shifts).
+        #[arg(long)]
+        center_distance: Option<f64>,
+        /// Face width (mm).
+        #[arg(long)]
+        face_width: f64,
+        /// Pinion torque (N m).
+        #[arg(long)]
+        torque: f64,
+        /// Study name (default: the file name without extension).
+        #[arg(long)]
+        name: Option<String>,
+        /// Overwrite an existing file.
+        #[arg(long)]
+        force: bool,
+    },
     /// Print the pair's derived geometry and kinematics.
     Geometry {
         /// The study file (YAML).
@@ -49,6 +82,53 @@ enum Command {
         /// FE cache folder (default: the user's cache dir, e.g. ~/.cache/spurlab).
         #[arg(long)]
         cache: Option<PathBuf>,
+        /// Compute only shard K of N (K = 0..N-1) of the study's independent units, into a
+        /// partial archive for `spurlab merge` (default out: reports/<name>.shard-K-of-N).
+        #[arg(long, value_name = "K/N")]
+        shard: Option<spurlab::pipeline::ShardSpec>,
+    },
+    /// Assemble the archive of a sharded run from all its partial archives (exit 2, and no
+    /// archive, when one is missing, repeated or of another run).
+    Merge {
+        /// The partial archives (`spurlab run --shard K/N --out PART`), every shard once.
+        #[arg(required = true)]
+        parts: Vec<PathBuf>,
+        /// Output folder (default: reports/<study name>/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// FE cache folder (default: the user's cache dir).
+        #[arg(long)]
+        cache: Option<PathBuf>,
+    },
+    /// Write a Slurm job for a sharded run: a job array of the shards and a merge job after it
+    /// (in <out>.slurm/); with --submit, submit both and print their job ids.
+    Slurm {
+        /// The study file (YAML).
+        study: PathBuf,
+        /// Number of shards (array tasks).
+        #[arg(long)]
+        shards: usize,
+        /// Slurm partition of both jobs (default: the cluster's default).
+        #[arg(long)]
+        partition: Option<String>,
+        /// Time limit of each job, in Slurm's format, e.g. 1:00:00 (default: the partition's).
+        #[arg(long)]
+        time: Option<String>,
+        /// CPUs of each job, also the threads of each shard (default 1).
+        #[arg(long)]
+        cpus_per_task: Option<usize>,
+        /// The archive the merge writes (default: reports/<study name>/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Override the study's seed in every shard.
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Submit the job with sbatch and print the job ids.
+        #[arg(long)]
+        submit: bool,
     },
     /// Static transmission error of a case at a load (loaded tooth contact analysis).
     Ste {
@@ -95,8 +175,9 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Compare two result archives (folders with results.json, or the files) number by
-    /// number; exit 0 when all agree, 1 when some differ, 2 on bad input.
+    /// Compare two result archives (folders with results.json, or the files): a summary per
+    /// case and stage with the headline quantities side by side; exit 0 when all agree, 1 when
+    /// some differ, 2 on bad input.
     Diff {
         /// The reference archive.
         old: PathBuf,
@@ -108,6 +189,36 @@ enum Command {
         /// Absolute tolerance (default 0).
         #[arg(long)]
         atol: Option<f64>,
+        /// Print every difference, one a line, instead of the summary.
+        #[arg(long, conflicts_with = "json")]
+        full: bool,
+        /// Print the summary as JSON.
+        #[arg(long)]
+        json: bool,
+        /// Also write a page (index.html, report.md, figures of both archives overlaid) to DIR.
+        #[arg(long, value_name = "DIR")]
+        report: Option<PathBuf>,
+    },
+    /// Run the study an archive holds again (its seed, its cases) and compare the results with
+    /// the archive's; exit 0 when they agree, 1 when they differ, 2 on bad input.
+    Reproduce {
+        /// The archive (a folder written by `spurlab run`).
+        archive: PathBuf,
+        /// Keep the reproduced archive in DIR (default: a scratch folder, removed after).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Relative tolerance (default 0: byte-identical results, or every number equal).
+        #[arg(long)]
+        rtol: Option<f64>,
+        /// Absolute tolerance (default 0).
+        #[arg(long)]
+        atol: Option<f64>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// FE cache folder (default: the user's cache dir, e.g. ~/.cache/spurlab).
+        #[arg(long)]
+        cache: Option<PathBuf>,
     },
 }
 
@@ -165,7 +276,55 @@ fn main() -> ExitCode {
 /// Runs one subcommand; the exit status on success.
 fn dispatch(command: Command) -> spurlab::Result<u8> {
     match command {
-        Command::Check { study } => print!("{}", spurlab::cli::check(&study)?),
+        Command::Check { study } => {
+            let (summary, warnings) = spurlab::cli::check(&study)?;
+            print!("{summary}");
+            for w in warnings {
+                eprintln!("warning: {w}");
+            }
+        }
+        Command::Init {
+            study,
+            teeth,
+            module,
+            pressure_angle,
+            shift,
+            center_distance,
+            face_width,
+            torque,
+            name,
+            force,
+        } => {
+            let name = name.unwrap_or_else(|| {
+                study
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_else(|| "study".into())
+            });
+            let two = |what: &str, n: usize| {
+                (n == 2).then_some(()).ok_or_else(|| {
+                    spurlab::Error::Usage(format!(
+                        "--{what}: give two values, pinion and gear (e.g. 20,40), not {n}"
+                    ))
+                })
+            };
+            two("teeth", teeth.len())?;
+            if let Some(x) = &shift {
+                two("shift", x.len())?;
+            }
+            let pair = spurlab::study::StarterPair {
+                name,
+                teeth: [teeth[0], teeth[1]],
+                module_mm: module,
+                pressure_angle_deg: pressure_angle,
+                shift: shift.map(|x| [x[0], x[1]]),
+                center_distance_mm: center_distance,
+                face_width_mm: face_width,
+                torque_nm: torque,
+            };
+            spurlab::cli::init(&study, &pair, force)?;
+            eprintln!("wrote {}", study.display());
+        }
         Command::Geometry { study, json: true } => {
             let value = spurlab::cli::geometry_json(&study)?;
             println!(
@@ -183,6 +342,7 @@ fn dispatch(command: Command) -> spurlab::Result<u8> {
             threads,
             seed,
             cache,
+            shard,
         } => {
             let options = spurlab::pipeline::RunOptions {
                 out,
@@ -192,8 +352,60 @@ fn dispatch(command: Command) -> spurlab::Result<u8> {
                 cache,
                 progress: None,
             };
-            let outcome = spurlab::pipeline::run(&study, &options)?;
+            let out = match shard {
+                Some(spec) => spurlab::pipeline::run_shard(&study, &options, spec)?.out,
+                None => spurlab::pipeline::run(&study, &options)?.out,
+            };
+            eprintln!("wrote {}", out.display());
+        }
+        Command::Merge {
+            parts,
+            out,
+            threads,
+            cache,
+        } => {
+            let options = spurlab::pipeline::MergeOptions {
+                out,
+                threads,
+                cache,
+                progress: None,
+            };
+            let outcome = spurlab::pipeline::merge(&parts, &options)?;
             eprintln!("wrote {}", outcome.out.display());
+        }
+        Command::Slurm {
+            study,
+            shards,
+            partition,
+            time,
+            cpus_per_task,
+            out,
+            seed,
+            submit,
+        } => {
+            let options = spurlab::slurm::SlurmOptions {
+                shards,
+                partition,
+                time,
+                cpus_per_task,
+                out,
+                seed,
+            };
+            let job = spurlab::slurm::write_job(&study, &options)?;
+            println!(
+                "wrote {} (submit with {})",
+                job.dir.display(),
+                job.submit_script.display()
+            );
+            if submit {
+                let ids = spurlab::slurm::submit(&job)?;
+                println!(
+                    "array job {}: {shards} shards; merge job {}: {} after all shards succeed",
+                    ids.array,
+                    ids.merge,
+                    job.out.display()
+                );
+            }
         }
         Command::Ste {
             target,
@@ -240,10 +452,43 @@ fn dispatch(command: Command) -> spurlab::Result<u8> {
             new,
             rtol,
             atol,
+            full,
+            json,
+            report,
         } => {
-            let report = spurlab::cli::diff(&old, &new, rtol, atol)?;
-            print!("{report}");
-            return Ok(report.exit_code() as u8);
+            let diff = spurlab::cli::diff(&old, &new, rtol, atol)?;
+            if let Some(dir) = &report {
+                spurlab::cli::diff_page(&diff, dir)?;
+                eprintln!("wrote {}", dir.display());
+            }
+            if full {
+                print!("{}", diff.full_text());
+            } else if json {
+                print!("{}", diff.summary.to_json());
+            } else {
+                print!("{}", diff.summary.to_text());
+            }
+            return Ok(diff.exit_code() as u8);
+        }
+        Command::Reproduce {
+            archive,
+            out,
+            rtol,
+            atol,
+            threads,
+            cache,
+        } => {
+            let options = spurlab::pipeline::RunOptions {
+                out,
+                threads,
+                cache,
+                ..Default::default()
+            };
+            let tolerance =
+                spurlab::cli::tolerance(spurlab::report::Tolerance::exact(), rtol, atol);
+            let r = spurlab::pipeline::reproduce(&archive, &options, tolerance)?;
+            print!("{}", r.to_text());
+            return Ok(r.exit_code() as u8);
         }
     }
     Ok(0)

@@ -1,15 +1,22 @@
 //! Integration tests, built as one binary. Each module drives the `spurlab` binary or the
 //! library on whole study files.
 
+/// Pairs other than the paper's: sector convergence, warnings, zero backlash, `spurlab init`.
+mod any_pair;
 /// Bad study files: the message names the field, exit status 2, no panic.
 mod bad_input;
 /// The STE of the paper's pair under mesh refinement.
 mod convergence;
+/// `spurlab diff` and `spurlab reproduce` on the committed archives and the quick study: the
+/// grouped summary, the page with overlays, self-contained archives, bad archives.
+mod diff;
 /// The frequency response of the paper's case A: every perturbed-start point on a computed
 /// stable branch, every jump of the up/down sweeps at a fold or period doubling.
 mod frf;
 /// `spurlab geometry` against the paper's Table 2.
 mod geometry;
+/// The example studies from the literature against their published values.
+mod literature;
 /// The paper's case D optimized with Table 3's GA: what the optimum looks like.
 mod optimization;
 /// `spurlab run` end to end on the quick study: every stage, determinism, diff, reference,
@@ -20,6 +27,14 @@ mod pipeline;
 mod report;
 /// The dynamic response of the paper's case A: resonances, jumps, superharmonics.
 mod resonances;
+/// Robust objectives against the separate evaluations of their tolerance samples.
+mod robust;
+/// The README's "On a cluster": a sharded quick study through a real Slurm (a job array and
+/// a dependent merge job) gives the unsharded archive.
+mod slurm;
+/// Sharded runs and their merge: byte-identical results for any shard count; a missing,
+/// repeated or foreign shard is refused.
+mod slurm_shards;
 /// Study files that extend others.
 mod studies;
 mod util;

@@ -6,6 +6,10 @@
 //! 4. if asked, the Monte-Carlo of manufacturing errors at its first load, against the study's
 //!    unmodified case at the same load.
 //!
+//! A [`Role`] says which of these units (a case without its Monte-Carlo, one sample) the run
+//! computes: all of them, one shard's, or none, taking them from the shards (the merge); see
+//! `super::shard`.
+//!
 //! A failure of a whole stage (the FE model, an optimizer without one successful evaluation, a
 //! contact analysis of a final design) stops the run with the case named; a failure at one
 //! speed or one sample is recorded in the results and the run goes on.
@@ -19,12 +23,14 @@ use crate::optimize::{Bounds, FnObjective, minimize_observed};
 use crate::report::Progress;
 use crate::seeds::name_word;
 use crate::study::{Case, CaseProfile, ROOT_MAGNITUDES, Study};
-use crate::tolerance::MonteCarlo;
+use crate::tolerance::{MonteCarlo, SampleMeasures};
 
 use super::engine::Engine;
 use super::results::{CaseResult, LoadResult, Modifications, Optimization, ReferenceSte, Results};
+use super::shard::{Role, Unit};
 
 /// One finished case.
+#[derive(Debug, serde::Serialize, serde::Deserialize)]
 pub struct CaseRun {
     pub name: String,
     pub relief: [Relief; 2],
@@ -37,12 +43,15 @@ pub struct RunData {
     pub title: String,
     pub seed: u64,
     pub cases: Vec<CaseRun>,
+    /// The optimizer benchmark, when the study asks for one.
+    pub benchmark: Vec<super::benchmark::CaseBenchmark>,
 }
 
 impl RunData {
     /// The `results.json` view.
     pub fn results_with(&self, geometry: PairSummary) -> Results {
         Results {
+            schema: crate::report::RESULTS_SCHEMA,
             study: self.study.clone(),
             title: self.title.clone(),
             seed: self.seed,
@@ -51,6 +60,11 @@ impl RunData {
                 .cases
                 .iter()
                 .map(|c| (c.name.clone(), c.result.clone()))
+                .collect(),
+            benchmark: self
+                .benchmark
+                .iter()
+                .map(|b| (b.case.clone(), b.clone()))
                 .collect(),
         }
     }
@@ -68,12 +82,13 @@ fn stage_error(stage: &'static str, e: impl std::fmt::Display) -> Error {
     }
 }
 
-/// Runs the `selected` cases of `study`, in its execution order.
+/// Runs the `selected` cases of `study`, in its execution order: the units `role` computes.
 pub fn run(
     study: &Study,
     selected: &[String],
     cache: &ComplianceCache,
     progress: &Progress,
+    role: &mut Role,
 ) -> Result<RunData> {
     let fe = progress.stage("finite elements", 2);
     let compliance = cache
@@ -94,24 +109,110 @@ pub fn run(
         .transpose()
         .map_err(|e| stage_error("contact", e))?;
     let mut done: Vec<CaseRun> = Vec::new();
+    let mut designs = Designs::default();
     for case in study.cases.iter().filter(|c| selected.contains(&c.name)) {
         let engines = (&engine, reference.as_ref());
-        let run = run_case(engines, case, name_word(&case.name), &done, progress)?;
-        done.push(run);
+        let stream = name_word(&case.name);
+        let mut run = if role.computes(&Unit::Case(case.name.clone())) {
+            Some(run_case(
+                engines,
+                case,
+                stream,
+                (&done, &mut designs),
+                progress,
+            )?)
+        } else {
+            role.take_case(&case.name)
+        };
+        if case.monte_carlo {
+            let mc = monte_carlo(
+                &engine,
+                case,
+                stream,
+                run.as_ref(),
+                (&done, &mut designs),
+                role,
+                progress,
+            )?;
+            if let Some(run) = run.as_mut() {
+                run.result.monte_carlo = mc;
+            }
+        }
+        done.extend(run);
     }
+    let benchmark = match &study.benchmark {
+        Some(settings) if role.computes_benchmark() => {
+            super::benchmark::run(&engine, settings, selected, progress)?
+        }
+        _ => Vec::new(),
+    };
     Ok(RunData {
         study: study.name.clone(),
         title: study.title.clone(),
         seed: study.seed,
         cases: done,
+        benchmark,
     })
 }
 
+/// The modifications of cases that are not among the finished ones, computed because a unit
+/// here needs them (in a shard: F's samples need D's optimum), by case name.
+#[derive(Default)]
+struct Designs(BTreeMap<String, [Relief; 2]>);
+
+/// The finished cases and the designs computed so far.
+type Known<'a> = (&'a [CaseRun], &'a mut Designs);
+
+/// The modifications of case `name`: a finished case's, or computed (an optimization by the
+/// case's main optimizer alone) and remembered.
+fn design(
+    engine: &Engine,
+    name: &str,
+    (done, memo): Known,
+    progress: &Progress,
+) -> Result<[Relief; 2]> {
+    if let Some(c) = done.iter().find(|c| c.name == name) {
+        return Ok(c.relief);
+    }
+    if let Some(r) = memo.0.get(name) {
+        return Ok(*r);
+    }
+    let study = engine.study;
+    let case = study.case(name).expect("validation resolves case names");
+    let relief = match &case.profile {
+        CaseProfile::Unmodified => study.relief_box.unmodified(),
+        CaseProfile::Fixed(r) => *r,
+        CaseProfile::FromCase(other) => design(engine, other, (done, &mut *memo), progress)?,
+        CaseProfile::Optimize {
+            objective,
+            optimizer,
+            tip_only,
+            ..
+        } => {
+            let stream = name_word(name);
+            // Not named "optimize …": the merged manifest keeps the unit's own stage for that.
+            let stage = format!("recompute design of {name} ({optimizer})");
+            optimize(
+                engine,
+                case,
+                stream,
+                (objective, optimizer),
+                *tip_only,
+                (&stage, progress),
+            )?
+            .0
+        }
+    };
+    memo.0.insert(name.to_string(), relief);
+    Ok(relief)
+}
+
+/// A case without its Monte-Carlo.
 fn run_case(
     (engine, reference): (&Engine, Option<&Engine>),
     case: &Case,
     stream: u64,
-    done: &[CaseRun],
+    known: Known,
     progress: &Progress,
 ) -> Result<CaseRun> {
     let study = engine.study;
@@ -120,20 +221,18 @@ fn run_case(
     let relief = match &case.profile {
         CaseProfile::Unmodified => study.relief_box.unmodified(),
         CaseProfile::Fixed(r) => *r,
-        CaseProfile::FromCase(other) => {
-            done.iter()
-                .find(|c| &c.name == other)
-                .expect("execution order puts the source case first")
-                .relief
-        }
+        CaseProfile::FromCase(other) => design(engine, other, known, progress)?,
         CaseProfile::Optimize {
             objective,
             optimizer,
             compare,
             tip_only,
         } => {
-            let run =
-                |name: &str| optimize(engine, case, stream, objective, name, *tip_only, progress);
+            let run = |name: &str| {
+                let stage = format!("optimize {} ({name})", case.name);
+                let method = (objective.as_str(), name);
+                optimize(engine, case, stream, method, *tip_only, (&stage, progress))
+            };
             let main = run(optimizer)?;
             for other in compare {
                 comparison.push(run(other)?.1);
@@ -144,13 +243,6 @@ fn run_case(
     };
     let objectives = evaluate_objectives(engine, case, &relief, progress)?;
     let loads = analyse_loads(engine, reference, case, &relief, progress)?;
-    let monte_carlo = if case.monte_carlo {
-        Some(monte_carlo(
-            engine, case, stream, &relief, &loads[0], done, progress,
-        )?)
-    } else {
-        None
-    };
     Ok(CaseRun {
         name: case.name.clone(),
         relief,
@@ -161,70 +253,47 @@ fn run_case(
             optimization,
             comparison,
             loads,
-            monte_carlo,
+            monte_carlo: None,
         },
     })
 }
 
 /// Optimizes the relief parameters of `case` (all 8, or the 6 without the root magnitudes when
-/// `tip_only`) for `objective` with the optimizer named `optimizer`; returns the best design.
+/// `tip_only`) for `objective` with the optimizer named `optimizer`, shown as progress stage
+/// `stage`; returns the best design.
 fn optimize(
     engine: &Engine,
     case: &Case,
     stream: u64,
-    objective: &str,
-    optimizer: &str,
+    (objective, optimizer): (&str, &str),
     tip_only: bool,
-    progress: &Progress,
+    (stage, progress): (&str, &Progress),
 ) -> Result<([Relief; 2], Optimization)> {
     let study = engine.study;
     let objective = &study.objectives[objective];
     let method = &study.optimizers[optimizer];
-    let all = study.relief_box.bounds();
-    let free: Vec<usize> = (0..8)
-        .filter(|i| !(tip_only && ROOT_MAGNITUDES.contains(i)))
-        .collect();
-    // Fixed parameters sit at their lower bound (0 for a magnitude).
-    let design = |x: &[f64]| -> [f64; 8] {
-        let mut p = all.map(|b| b.lo);
-        for (&i, &v) in free.iter().zip(x) {
-            p[i] = v;
-        }
-        p
-    };
-    let bounds = Bounds::new(
-        free.iter().map(|&i| all[i].lo).collect(),
-        free.iter().map(|&i| all[i].hi).collect(),
-    )
-    .map_err(|e| stage_error("optimize", e))?;
+    let space = DesignSpace::new(study, tip_only);
+    let bounds = space.bounds().map_err(|e| stage_error("optimize", e))?;
     let f = FnObjective {
-        dim: free.len(),
-        f: |x: &[f64]| engine.objective(objective, &study.relief_box.relief(&design(x))),
+        dim: space.dim(),
+        f: |x: &[f64]| engine.objective(objective, &space.relief(x)),
     };
-    let budget = match method {
-        crate::optimize::Method::Ga(g) => (g.n_iter + 1) as u64,
-        crate::optimize::Method::Cmaes(c) => c.max_evaluations as u64,
-    };
-    let stage = progress.stage(format!("optimize {} ({optimizer})", case.name), budget);
+    // Progress in requested points; the GA's generations are counted in strings.
+    let budget = method.budget() as u64;
+    let stage = progress.stage(stage, budget);
     let mut seen = 0;
-    let result = minimize_observed(
-        &f,
-        &bounds,
-        method,
-        study.seed,
-        stream,
-        &mut |g| match method {
-            crate::optimize::Method::Ga(_) => stage.inc(1),
-            crate::optimize::Method::Cmaes(_) => {
-                let now = g.evaluations.min(budget as usize);
-                stage.inc(now.saturating_sub(seen) as u64);
-                seen = now;
-            }
-        },
-    )
+    let result = minimize_observed(&f, &bounds, method, study.seed, stream, &mut |g| {
+        let now = match method {
+            crate::optimize::Method::Ga(s) => (g.generation + 1) * s.n_pop,
+            _ => g.evaluations,
+        }
+        .min(budget as usize);
+        stage.inc(now.saturating_sub(seen) as u64);
+        seen = now;
+    })
     .map_err(|e| stage_error("optimize", format!("case {}: {e}", case.name)))?;
     stage.finish();
-    let relief = study.relief_box.relief(&design(&result.best_parameters));
+    let relief = space.relief(&result.best_parameters);
     let out = Optimization {
         optimizer: optimizer.to_string(),
         method: serde_json::to_value(result.method)
@@ -240,6 +309,44 @@ fn optimize(
         failures: result.failures.len(),
     };
     Ok((relief, out))
+}
+
+/// The free parameters of an optimization: all 8 of the relief box, or the 6 without the root
+/// magnitudes (`tip_only`); the fixed ones sit at their lower bound (0 for a magnitude).
+pub(super) struct DesignSpace<'a> {
+    study: &'a Study,
+    free: Vec<usize>,
+}
+
+impl<'a> DesignSpace<'a> {
+    pub(super) fn new(study: &'a Study, tip_only: bool) -> Self {
+        let free = (0..8)
+            .filter(|i| !(tip_only && ROOT_MAGNITUDES.contains(i)))
+            .collect();
+        Self { study, free }
+    }
+
+    pub(super) fn dim(&self) -> usize {
+        self.free.len()
+    }
+
+    /// The optimizer's box over the free parameters.
+    pub(super) fn bounds(&self) -> std::result::Result<Bounds, crate::optimize::OptimizeError> {
+        let all = self.study.relief_box.bounds();
+        Bounds::new(
+            self.free.iter().map(|&i| all[i].lo).collect(),
+            self.free.iter().map(|&i| all[i].hi).collect(),
+        )
+    }
+
+    /// The reliefs of the free parameters `x`.
+    pub(super) fn relief(&self, x: &[f64]) -> [Relief; 2] {
+        let mut p = self.study.relief_box.bounds().map(|b| b.lo);
+        for (&i, &v) in self.free.iter().zip(x) {
+            p[i] = v;
+        }
+        self.study.relief_box.relief(&p)
+    }
 }
 
 /// Every objective of the study on `relief`.
@@ -396,20 +503,42 @@ fn frequency_responses(
     Ok(())
 }
 
-/// The Monte-Carlo of `relief` at `load`, against the unmodified case's sweep at that load.
+/// The Monte-Carlo of `case` at its first load, against the unmodified case's sweep at that
+/// load: the samples `role` computes, and the statistics of all of them when `role` has them.
+/// `run` is the finished case, if this run has it; else its design and nominal STE are computed.
 fn monte_carlo(
     engine: &Engine,
     case: &Case,
     stream: u64,
-    relief: &[Relief; 2],
-    load: &LoadResult,
-    done: &[CaseRun],
+    run: Option<&CaseRun>,
+    (done, memo): Known,
+    role: &mut Role,
     progress: &Progress,
-) -> Result<crate::tolerance::MonteCarloResult> {
+) -> Result<Option<crate::tolerance::MonteCarloResult>> {
     let study = engine.study;
     let tolerance = study
         .tolerance
         .expect("validation requires tolerances for a Monte-Carlo case");
+    let here: Vec<usize> = (0..tolerance.samples)
+        .filter(|&s| role.computes(&Unit::Sample(case.name.clone(), s)))
+        .collect();
+    if run.is_none() && here.is_empty() {
+        return Ok(None);
+    }
+    let load = &study.loads[case.loads[0]];
+    let (relief, nominal) = match run {
+        Some(r) => (r.relief, r.result.loads[0].ste.clone()),
+        None => {
+            let relief = design(engine, &case.name, (done, &mut *memo), progress)?;
+            let ste = engine.ste(&relief, load.torque).map_err(|e| {
+                stage_error(
+                    "contact",
+                    format!("case {}, load {}: {e}", case.name, load.name),
+                )
+            })?;
+            (relief, ste)
+        }
+    };
     let reference = done
         .iter()
         .filter(|c| {
@@ -426,25 +555,43 @@ fn monte_carlo(
                 .filter(|s| s.settings == study.dynamics.sweep)
                 .map(|s| s.response.rms.clone())
         });
+    // Every static objective of the study on each sample (a robust one as its measure on that
+    // sample), so that the report can set their distributions beside robust optima.
+    let statics: Vec<&crate::study::Objective> = study
+        .objectives
+        .values()
+        .filter(|o| o.kind != crate::study::ObjectiveKind::DteRmsMean)
+        .collect();
+    let measure = |[p, g]: &[crate::contact::FlankProfile; 2]| -> Vec<Option<f64>> {
+        statics
+            .iter()
+            .map(|o| engine.static_value(o, [p, g]).ok())
+            .collect()
+    };
     let mc = MonteCarlo {
         pair: &study.pair,
         evaluator: &engine.evaluator,
-        relief: *relief,
-        torque: load.torque_nm,
-        nominal: &load.ste,
+        relief,
+        torque: load.torque,
+        nominal: &nominal,
         tolerance,
         sweep: study.dynamics.sweep,
         damping_ratio: study.dynamics.damping_ratio,
         smoothing: study.dynamics.lambda,
-        own_stiffness: tolerance.own_stiffness,
         seed: study.seed,
         case_word: stream,
+        measures: Some(SampleMeasures {
+            names: statics.iter().map(|o| o.name.clone()).collect(),
+            f: &measure,
+        }),
     };
-    let stage = progress.stage(
-        format!("Monte-Carlo {}", case.name),
-        tolerance.samples as u64,
-    );
-    let result = mc.run(&load.name, reference.as_deref(), &|| stage.inc(1));
-    stage.finish();
-    Ok(result)
+    let mut computed = Vec::new();
+    if !here.is_empty() {
+        let stage = progress.stage(format!("Monte-Carlo {}", case.name), here.len() as u64);
+        computed = mc.outcomes(&here, &|| stage.inc(1));
+        stage.finish();
+    }
+    Ok(role
+        .all_samples(&case.name, &here, computed)
+        .map(|all| mc.summarize(&load.name, all, reference.as_deref())))
 }

@@ -1,5 +1,6 @@
 //! The physics chain of one design: relief → loaded contact (STE, k(t)) → dynamic model →
-//! sweep, and the study's objectives on top of it. Built once per run from the FE compliance;
+//! sweep, and the study's objectives on top of it, nominal or robust (their quantile over
+//! tolerance samples). Built once per run from the FE compliance;
 //! the optimizer calls [`Engine::objective`] thousands of times.
 
 use std::sync::Arc;
@@ -13,7 +14,8 @@ use crate::dynamics::{
 };
 use crate::fe::GearCompliance;
 use crate::gear::Relief;
-use crate::study::{Objective, ObjectiveKind, Study};
+use crate::study::{Objective, ObjectiveKind, Quantile, Study};
+use crate::tolerance::{KChart, perturbed_mesh, robust};
 
 /// The contact evaluator and the dynamic constants of a study.
 pub struct Engine<'a> {
@@ -29,17 +31,25 @@ pub fn profiles(relief: &[Relief; 2]) -> [FlankProfile; 2] {
     ]
 }
 
+/// The contact analysis settings of a study: its positions per mesh cycle, the rest default.
+pub fn contact_options(study: &Study) -> ContactOptions {
+    ContactOptions {
+        positions: study.ste.positions,
+        ..ContactOptions::default()
+    }
+}
+
 impl<'a> Engine<'a> {
     /// The engine over `compliance` (pinion, gear) with the study's positions per mesh cycle.
     pub fn new(study: &'a Study, compliance: &'a [Arc<GearCompliance>; 2]) -> Result<Self, String> {
         let tables = [&*compliance[0], &*compliance[1]];
-        let options = ContactOptions {
-            positions: study.ste.positions,
-            ..ContactOptions::default()
-        };
-        let evaluator =
-            SteEvaluator::new(&study.pair, tables, FeLocalContact::new(tables), &options)
-                .map_err(|e| e.to_string())?;
+        let evaluator = SteEvaluator::new(
+            &study.pair,
+            tables,
+            FeLocalContact::new(tables),
+            &contact_options(study),
+        )
+        .map_err(|e| e.to_string())?;
         Ok(Self { study, evaluator })
     }
 
@@ -111,40 +121,38 @@ impl<'a> Engine<'a> {
     }
 
     /// The value of `objective` for `relief`: STE measures in µm, DTE RMS in units of b (x̄),
-    /// each the mean over the objective's loads.
+    /// each the mean over the objective's loads; for a robust objective, its quantile over the
+    /// tolerance samples ([`crate::tolerance::robust`]).
     pub fn objective(&self, objective: &Objective, relief: &[Relief; 2]) -> Result<f64, String> {
-        let torques: Vec<f64> = objective
-            .loads
-            .iter()
-            .map(|&i| self.study.loads[i].torque)
-            .collect();
-        let n = torques.len() as f64;
+        match objective.quantile {
+            None => self.nominal_objective(objective, relief),
+            Some(q) => self.robust_objective(objective, q, relief),
+        }
+    }
+
+    /// The objective's measure of the design without manufacturing errors.
+    fn nominal_objective(
+        &self,
+        objective: &Objective,
+        relief: &[Relief; 2],
+    ) -> Result<f64, String> {
         match objective.kind {
             ObjectiveKind::StePeakToPeak | ObjectiveKind::SteHarmonicMean => {
                 let [p, g] = profiles(relief);
-                let mut ws = self.evaluator.workspace();
-                let mut out = vec![SteObjectives::default(); torques.len()];
-                self.evaluator
-                    .objectives_into([&p, &g], &torques, objective.harmonics, &mut ws, &mut out)
-                    .map_err(|e| e.to_string())?;
-                let pick = |o: &SteObjectives| match objective.kind {
-                    ObjectiveKind::StePeakToPeak => o.peak_to_peak,
-                    _ => o.mean_harmonic_amplitude,
-                };
-                Ok(out.iter().map(pick).sum::<f64>() / n * 1e6)
+                self.static_value(objective, [&p, &g])
             }
             ObjectiveKind::DteRmsMean => {
                 let mut total = 0.0;
-                for &torque in &torques {
+                for torque in self.torques(objective) {
                     let ste = self.ste(relief, torque)?;
                     let sw = self.sweep(&ste, &objective.sweep)?;
                     total += sw.mean_rms().map_err(|e| e.to_string())?;
                 }
-                Ok(total / n)
+                Ok(total / objective.loads.len() as f64)
             }
             ObjectiveKind::DteRmsWorstStable => {
                 let mut total = 0.0;
-                for &torque in &torques {
+                for torque in self.torques(objective) {
                     let ste = self.ste(relief, torque)?;
                     let sw = self.sweep(&ste, &objective.sweep)?;
                     sw.mean_rms().map_err(|e| e.to_string())?;
@@ -153,8 +161,108 @@ impl<'a> Engine<'a> {
                         gear_frf(&mesh, &objective.frf, &[&sw], &[]).map_err(|e| e.to_string())?;
                     total += worst_stable_mean(&frf, &[&sw]);
                 }
-                Ok(total / n)
+                Ok(total / objective.loads.len() as f64)
             }
+        }
+    }
+
+    /// The pinion torques (N m) of the objective's loads.
+    fn torques(&self, objective: &Objective) -> Vec<f64> {
+        objective
+            .loads
+            .iter()
+            .map(|&i| self.study.loads[i].torque)
+            .collect()
+    }
+
+    /// The measure of a static objective (STE peak-to-peak or mean harmonic amplitude, µm, mean
+    /// over its loads) on the flank profiles `flanks`, which may carry profile deviations.
+    pub fn static_value(
+        &self,
+        objective: &Objective,
+        flanks: [&FlankProfile; 2],
+    ) -> Result<f64, String> {
+        let pick: fn(&SteObjectives) -> f64 = match objective.kind {
+            ObjectiveKind::StePeakToPeak => |o| o.peak_to_peak,
+            ObjectiveKind::SteHarmonicMean => |o| o.mean_harmonic_amplitude,
+            ObjectiveKind::DteRmsMean | ObjectiveKind::DteRmsWorstStable => {
+                return Err(format!("objective {} is not static", objective.name));
+            }
+        };
+        let torques = self.torques(objective);
+        let mut ws = self.evaluator.workspace();
+        let mut out = vec![SteObjectives::default(); torques.len()];
+        self.evaluator
+            .objectives_into(flanks, &torques, objective.harmonics, &mut ws, &mut out)
+            .map_err(|e| e.to_string())?;
+        Ok(out.iter().map(pick).sum::<f64>() / torques.len() as f64 * 1e6)
+    }
+
+    /// The objective's q-quantile over its tolerance samples. A static measure is taken on the
+    /// perturbed pair itself; the dynamic one through the Monte-Carlo's model (nominal k(t), the
+    /// perturbation's e(t) as excitation, [`crate::tolerance::perturbed_mesh`]).
+    fn robust_objective(
+        &self,
+        objective: &Objective,
+        quantile: Quantile,
+        relief: &[Relief; 2],
+    ) -> Result<f64, String> {
+        let study = self.study;
+        let tolerance = study
+            .tolerance
+            .ok_or_else(|| format!("objective {} needs the study's tolerances", objective.name))?;
+        let chart = KChart::new(&study.pair, relief, &tolerance);
+        let spec = (quantile.q, quantile.samples);
+        match objective.kind {
+            ObjectiveKind::StePeakToPeak | ObjectiveKind::SteHarmonicMean => {
+                robust::quantile_over_samples(
+                    &chart,
+                    relief,
+                    study.seed,
+                    &objective.name,
+                    spec,
+                    &|[p, g]| self.static_value(objective, [p, g]),
+                )
+            }
+            ObjectiveKind::DteRmsMean => {
+                let torques = self.torques(objective);
+                let nominal: Vec<SteResult> = torques
+                    .iter()
+                    .map(|&t| self.ste(relief, t))
+                    .collect::<Result<_, _>>()?;
+                let sample = |[p, g]: &[FlankProfile; 2]| -> Result<f64, String> {
+                    let mut total = 0.0;
+                    for (&torque, nominal) in torques.iter().zip(&nominal) {
+                        let perturbed = self
+                            .evaluator
+                            .evaluate([p, g], torque)
+                            .map_err(|e| e.to_string())?;
+                        let (params, _) = perturbed_mesh(
+                            &study.pair,
+                            nominal,
+                            &perturbed,
+                            &tolerance,
+                            (study.dynamics.damping_ratio, study.dynamics.lambda),
+                        );
+                        let mesh = GearMesh::new(&params).map_err(|e| e.to_string())?;
+                        let sw = sweep(&mesh, &objective.sweep).map_err(|e| e.to_string())?;
+                        total += sw.mean_rms().map_err(|e| e.to_string())?;
+                    }
+                    Ok(total / torques.len() as f64)
+                };
+                robust::quantile_over_samples(
+                    &chart,
+                    relief,
+                    study.seed,
+                    &objective.name,
+                    spec,
+                    &sample,
+                )
+            }
+            ObjectiveKind::DteRmsWorstStable => Err(format!(
+                "objective {}: a quantile of the worst stable response is not offered",
+                objective.name
+            )),
         }
     }
 }

@@ -2,15 +2,27 @@
 //!
 //! `run` loads the study, builds the FE compliance of the pair once (cached by content hash),
 //! resolves each case's modifications (fixed, another case's, or optimized), evaluates the
-//! study's objectives on them, runs the follow-on analyses, and writes, atomically, the folder
-//! `results.json` (every number, nothing that varies between identical runs), `manifest.json`
-//! (study hash, version, revision, seed, threads, wall time per stage), `index.html`,
-//! `report.md`, `figures/*.svg` and `data/*.csv`.
+//! study's objectives on them, runs the follow-on analyses, and writes, atomically, the archive
+//! ([`archive`]): `results.json` (every number, nothing that varies between identical runs),
+//! `manifest.json` (study hash, version, revision, compiler, seed, threads, wall time per
+//! stage), the study it ran (`study/`), `index.html`, `report.md`, `figures/*.svg` and
+//! `data/*.csv`. [`reproduce`] runs an archive's study again and compares.
+//!
+//! The same run can be split: `run_shard` computes one shard of the study's independent units
+//! into a partial archive (`shard`), and `merge` assembles all shards into the archive that
+//! `run` writes, byte for byte in `results.json`, through the same `write_archive`.
 
+pub mod archive;
+mod benchmark;
 mod cases;
+mod diff_layout;
 mod document;
 mod engine;
+mod merge;
+mod preflight;
+mod reproduce;
 mod results;
+mod shard;
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -18,12 +30,19 @@ use std::time::Instant;
 use crate::error::{Error, Result};
 use crate::fe::ComplianceCache;
 use crate::report::{
-    Manifest, OutputFile, OutputSpec, Progress, ProgressMode, Templates, clean_stale, write_report,
+    MANIFEST_SCHEMA, Manifest, OutputFile, Progress, ProgressMode, Templates, canonical_hash,
+    clean_stale,
 };
-use crate::study::{CaseProfile, Study};
+use crate::study::{CaseProfile, Study, StudySource};
 
+pub use benchmark::CaseBenchmark;
+pub use diff_layout::diff_layout;
 pub use engine::{Engine, profiles};
+pub use merge::{MergeOptions, merge};
+pub use preflight::check_contact;
+pub use reproduce::{Reproduction, reproduce};
 pub use results::{CaseResult, LoadResult, Modifications, Optimization, ReliefTable4, Results};
+pub use shard::{ShardManifest, ShardOutcome, ShardSpec, Unit, UnitList, plan, run_shard, split};
 
 /// What `spurlab run` was asked to do.
 #[derive(Debug, Clone, Default)]
@@ -52,62 +71,224 @@ pub struct RunOutcome {
 
 /// Runs a study file.
 pub fn run(study_path: &Path, options: &RunOptions) -> Result<RunOutcome> {
+    let (study, source) = crate::study::load_with_source(study_path)?;
+    run_study(study, &source, options)
+}
+
+/// Runs a loaded study; `source` (the files it was read from, the study as resolved) goes into
+/// the archive, and the manifest names its first file.
+pub fn run_study(study: Study, source: &StudySource, options: &RunOptions) -> Result<RunOutcome> {
     let started = Instant::now();
-    let bytes = std::fs::read(study_path)
-        .map_err(|e| Error::io(format!("reading {}", study_path.display()), e))?;
-    let mut study = crate::study::load(study_path)?;
-    if let Some(seed) = options.seed {
-        study.seed = seed;
-    }
-    let selected = select_cases(&study, options.only.as_deref())?;
-    let templates = match &study.templates {
-        Some(dir) => Templates::with_folder(dir).map_err(|e| Error::Usage(e.to_string()))?,
-        None => Templates::builtin(),
-    };
-    let threads = options.threads.unwrap_or_else(rayon::current_num_threads);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| Error::Usage(format!("--threads {threads}: {e}")))?;
+    let setup = Setup::new(study, source, options)?;
     let out = options
         .out
         .clone()
-        .unwrap_or_else(|| Path::new("reports").join(&study.name));
+        .unwrap_or_else(|| Path::new("reports").join(&setup.study.name));
     clean_stale(&out).map_err(|e| Error::Stage {
         stage: "output",
         message: e.to_string(),
     })?;
-    let progress = Progress::new(options.progress.unwrap_or_else(ProgressMode::detect));
-    let cache = ComplianceCache::new(options.cache.clone().or_else(crate::fe::default_cache_dir));
-    let mut manifest = Manifest::new(study_path, &bytes, study.seed, threads);
-    let run = pool.install(|| cases::run(&study, &selected, &cache, &progress))?;
-    let assemble = progress.stage("report", 1);
-    let results = run.results_with(crate::gear::PairSummary::new(&study.pair));
-    manifest.finish(progress.timings(), started.elapsed().as_secs_f64());
-    let context = document::context(&study, &run, &results, &manifest)?;
-    let results_json = serde_json::to_string_pretty(&results).expect("results serialize") + "\n";
-    let extra = [
-        OutputFile {
-            path: "results.json".into(),
-            contents: results_json.into_bytes(),
-        },
-        OutputFile {
-            path: "manifest.json".into(),
-            contents: manifest.to_json().into_bytes(),
-        },
-    ];
-    write_report(&out, &context, &templates, &OutputSpec::defaults(), &extra).map_err(|e| {
-        Error::Stage {
-            stage: "report",
-            message: e.to_string(),
-        }
+    let run = setup.pool.install(|| {
+        cases::run(
+            &setup.study,
+            &setup.selected,
+            &setup.cache,
+            &setup.progress,
+            &mut shard::Role::All,
+        )
     })?;
+    let manifest = setup.manifest()?;
+    write_archive(&setup, &run, &out, manifest, started, Vec::new())
+}
+
+/// What every kind of run (whole, shard, merge) makes of the study and the options.
+struct Setup {
+    study: Study,
+    /// The files the study was read from, and the study as resolved (with the run's seed).
+    source: StudySource,
+    /// The parsed study's content hash, before `--seed` ([`crate::report::canonical_hash`]):
+    /// what a shard and its merge must agree on.
+    study_hash: String,
+    selected: Vec<String>,
+    templates: Templates,
+    threads: usize,
+    pool: rayon::ThreadPool,
+    progress: Progress,
+    cache: ComplianceCache,
+}
+
+impl Setup {
+    /// The setup of the study file `study_path`.
+    fn load(study_path: &Path, options: &RunOptions) -> Result<Self> {
+        let (study, source) = crate::study::load_with_source(study_path)?;
+        Self::new(study, &source, options)
+    }
+
+    fn new(mut study: Study, source: &StudySource, options: &RunOptions) -> Result<Self> {
+        let study_hash =
+            crate::report::canonical_hash(&study, STUDY_HASH_SCHEMA).expect("a study serializes");
+        if let Some(seed) = options.seed {
+            study.seed = seed;
+        }
+        // The resolved study says what ran: with the seed of the command line.
+        let mut source = source.clone();
+        source.resolved.seed = study.seed;
+        let selected = select_cases(&study, options.only.as_deref())?;
+        check_contact(&study, Some(&selected))?;
+        let templates = match &study.templates {
+            Some(dir) => Templates::with_folder(dir).map_err(|e| Error::Usage(e.to_string()))?,
+            None => Templates::builtin(),
+        };
+        let threads = options.threads.unwrap_or_else(rayon::current_num_threads);
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map_err(|e| Error::Usage(format!("--threads {threads}: {e}")))?;
+        let progress = Progress::new(options.progress.unwrap_or_else(ProgressMode::detect));
+        for w in &study.warnings {
+            progress.message(&format!("warning: {w}"));
+        }
+        let cache =
+            ComplianceCache::new(options.cache.clone().or_else(crate::fe::default_cache_dir));
+        Ok(Setup {
+            study,
+            source,
+            study_hash,
+            selected,
+            templates,
+            threads,
+            pool,
+            progress,
+            cache,
+        })
+    }
+
+    /// A manifest for this run, naming the study's first file and the embedded study; the
+    /// timings still to fill in.
+    fn manifest(&self) -> Result<Manifest> {
+        let given = self.source.files.first().ok_or_else(|| Error::Stage {
+            stage: "output",
+            message: "the study has no source file".into(),
+        })?;
+        let mut m = Manifest::new(&given.path, &given.bytes, self.study.seed, self.threads);
+        m.study_archived = Some(archive::embedded_study(&self.source).0);
+        m.study_content_blake3 = canonical_hash(&self.source.resolved, MANIFEST_SCHEMA).ok();
+        Ok(m)
+    }
+}
+
+/// Schema word of the study's content hash.
+const STUDY_HASH_SCHEMA: u32 = 1;
+
+/// Writes the archive of a finished run to `out`, atomically ([`archive::write`]): results,
+/// `manifest` (with the timings of `setup.progress` since `started`), the report, the embedded
+/// study, and `extra`.
+fn write_archive(
+    setup: &Setup,
+    run: &cases::RunData,
+    out: &Path,
+    mut manifest: Manifest,
+    started: Instant,
+    extra: Vec<OutputFile>,
+) -> Result<RunOutcome> {
+    let study = &setup.study;
+    let assemble = setup.progress.stage("report", 1);
+    let results = run.results_with(crate::gear::PairSummary::new(&study.pair));
+    let mut stages = std::mem::take(&mut manifest.stages);
+    stages.extend(setup.progress.timings());
+    manifest.finish(
+        stages,
+        manifest.total_wall_s + started.elapsed().as_secs_f64(),
+    );
+    let context = document::context(study, run, &results, &manifest)?;
+    let (_, mut files) = archive::embedded_study(&setup.source);
+    files.extend(extra);
+    archive::write(out, &context, &setup.templates, &results, &manifest, files)?;
     assemble.inc(1);
     assemble.finish();
     Ok(RunOutcome {
-        out,
+        out: out.to_path_buf(),
         results,
         manifest,
+    })
+}
+
+/// The optimizer benchmark of a study run on its own, as `examples/optimizer_benchmark.rs`
+/// writes it into BENCHMARKS.md.
+pub struct BenchmarkOutput {
+    pub benchmarks: Vec<CaseBenchmark>,
+    /// Its text and tables in Markdown, figures linked as `{figure_dir}/<id>.svg`.
+    pub markdown: String,
+    /// (file name, SVG) of each figure.
+    pub figures: Vec<(String, String)>,
+    /// Wall time of the benchmark (s).
+    pub seconds: f64,
+}
+
+/// Runs the optimizer benchmark of the study at `study_path` (every case it names, nothing
+/// else) on `threads` threads, and renders it for BENCHMARKS.md with figures in `figure_dir`.
+pub fn benchmark_only(
+    study_path: &Path,
+    threads: Option<usize>,
+    figure_dir: &str,
+) -> Result<BenchmarkOutput> {
+    let study = crate::study::load(study_path)?;
+    let settings = study.benchmark.clone().ok_or_else(|| {
+        Error::Usage(format!(
+            "{}: the study has no `benchmark` section",
+            study_path.display()
+        ))
+    })?;
+    let threads = threads.unwrap_or_else(rayon::current_num_threads);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| Error::Usage(format!("threads {threads}: {e}")))?;
+    let progress = Progress::new(ProgressMode::detect());
+    let cache = ComplianceCache::new(crate::fe::default_cache_dir());
+    let compliance = cache
+        .pair(&study.pair, &study.ste.fe)
+        .map_err(|e| Error::Stage {
+            stage: "finite elements",
+            message: e.to_string(),
+        })?;
+    let engine = engine::Engine::new(&study, &compliance).map_err(|e| Error::Stage {
+        stage: "contact",
+        message: e,
+    })?;
+    let started = Instant::now();
+    let benchmarks =
+        pool.install(|| benchmark::run(&engine, &settings, &settings.cases, &progress))?;
+    let seconds = started.elapsed().as_secs_f64();
+    let doc = document::benchmark::document(&study, &benchmarks);
+    let mut markdown = String::new();
+    for p in &doc.paragraphs {
+        markdown += &format!("{p}\n\n");
+    }
+    for t in &doc.tables {
+        markdown += &format!("**{}**\n\n", t.caption);
+        markdown += &format!("| {} |\n", t.header.join(" | "));
+        markdown += &format!("|{}\n", "---|".repeat(t.header.len()));
+        for row in &t.rows {
+            markdown += &format!("| {} |\n", row.join(" | "));
+        }
+        markdown += &format!("\n*{}*\n\n", t.note);
+    }
+    let mut figures = Vec::new();
+    for f in &doc.figures {
+        let svg = f.to_svg().map_err(|e| Error::Stage {
+            stage: "report",
+            message: e.to_string(),
+        })?;
+        let file = format!("{}.svg", f.id);
+        markdown += &format!("![{}]({figure_dir}/{file})\n\n*{}*\n\n", f.title, f.caption);
+        figures.push((file, svg));
+    }
+    Ok(BenchmarkOutput {
+        benchmarks,
+        markdown,
+        figures,
+        seconds,
     })
 }
 

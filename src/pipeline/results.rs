@@ -1,26 +1,32 @@
 //! The shape of `results.json`: everything a run computes, in the paper's units, and nothing
 //! that varies between identical runs (wall times live in the manifest).
+//!
+//! A case's results also deserialize: a shard of a cluster run stores them in its partial
+//! archive and the merge reads them back (`super::shard`), so every type in [`CaseResult`]
+//! derives `Deserialize` too.
 
 use std::collections::BTreeMap;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::contact::SteResult;
 use crate::dynamics::Sweep;
 use crate::dynamics::continuation::Frf;
 use crate::fe::ComplianceModel;
-use crate::gear::{PairSummary, Relief};
+use crate::gear::{PairSummary, Relief, ReliefShape};
 use crate::optimize::Generation;
 use crate::tolerance::MonteCarloResult;
 
 /// One gear's relief in the units of the paper's Table 4 (deg and mm).
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct ReliefTable4 {
     pub tip_start_roll_deg: f64,
     pub tip_magnitude_mm: f64,
     pub root_start_roll_deg: f64,
     pub root_end_roll_deg: f64,
     pub root_magnitude_mm: f64,
+    pub tip_shape: ReliefShape,
+    pub root_shape: ReliefShape,
 }
 
 impl From<&Relief> for ReliefTable4 {
@@ -31,12 +37,14 @@ impl From<&Relief> for ReliefTable4 {
             root_start_roll_deg: r.root_start_roll.to_degrees(),
             root_end_roll_deg: r.root_end_roll.to_degrees(),
             root_magnitude_mm: r.root_magnitude * 1e3,
+            tip_shape: r.tip_shape,
+            root_shape: r.root_shape,
         }
     }
 }
 
 /// Both gears' relief.
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct Modifications {
     pub pinion: ReliefTable4,
     pub gear: ReliefTable4,
@@ -52,7 +60,7 @@ impl From<&[Relief; 2]> for Modifications {
 }
 
 /// The STE of a case and load on the study's second compliance model.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ReferenceSte {
     pub compliance: ComplianceModel,
     #[serde(flatten)]
@@ -60,7 +68,7 @@ pub struct ReferenceSte {
 }
 
 /// Results at one load of one case.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct LoadResult {
     pub name: String,
     pub torque_nm: f64,
@@ -82,7 +90,7 @@ pub struct LoadResult {
 }
 
 /// One optimizer's run on a case.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Optimization {
     /// The study's name of the optimizer settings.
     pub optimizer: String,
@@ -102,7 +110,7 @@ pub struct Optimization {
 }
 
 /// Results of one case.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct CaseResult {
     pub title: String,
     pub modifications: Modifications,
@@ -113,7 +121,7 @@ pub struct CaseResult {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub optimization: Option<Optimization>,
     /// Other optimizers run on the same objective, budget and seed, for comparison.
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub comparison: Vec<Optimization>,
     pub loads: Vec<LoadResult>,
     /// Monte-Carlo of manufacturing errors at the case's first load.
@@ -124,9 +132,14 @@ pub struct CaseResult {
 /// The whole of `results.json`.
 #[derive(Debug, Clone, Serialize)]
 pub struct Results {
+    /// [`crate::report::RESULTS_SCHEMA`]: readers refuse other layouts.
+    pub schema: u32,
     pub study: String,
     pub title: String,
     pub seed: u64,
     pub geometry: PairSummary,
     pub cases: BTreeMap<String, CaseResult>,
+    /// The optimizer benchmark per case, when the study asks for one.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub benchmark: BTreeMap<String, super::benchmark::CaseBenchmark>,
 }

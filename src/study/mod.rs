@@ -14,6 +14,8 @@
 
 mod extends;
 pub mod raw;
+mod resolved;
+mod starter;
 mod validate;
 
 use std::collections::BTreeMap;
@@ -21,8 +23,9 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use crate::gear::{Pair, Relief};
+use crate::gear::{Pair, Relief, ReliefShape};
 
+pub use starter::{StarterPair, starter_study};
 pub use validate::from_raw;
 
 /// A study that failed to load. Exit status 2 at the command line.
@@ -65,6 +68,8 @@ pub struct Study {
     pub objectives: BTreeMap<String, Objective>,
     pub optimizers: BTreeMap<String, Optimizer>,
     pub tolerance: Option<ToleranceSettings>,
+    /// The optimizer benchmark, if the study asks for one.
+    pub benchmark: Option<Benchmark>,
     /// Template folder for reports, if the study names one.
     pub templates: Option<PathBuf>,
     /// Published values to compare with.
@@ -73,6 +78,35 @@ pub struct Study {
     pub cases: Vec<Case>,
     /// BLAKE3 of the study file's bytes.
     pub source_hash: String,
+    /// The contact under load that sized the FE model (at the largest load).
+    pub loaded_contact: crate::gear::LoadedContact,
+    /// Per gear (pinion, gear): how its mass and inertia were obtained when the study left them
+    /// out; `None` when both were given.
+    pub mass_estimates: [Option<MassEstimate>; 2],
+    /// What the study accepts but a user should know, in the order found.
+    pub warnings: Vec<Warning>,
+}
+
+/// Mass or inertia computed as the solid disc of [`crate::gear::solid_disc`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MassEstimate {
+    pub mass: bool,
+    pub inertia: bool,
+    /// kg/m³.
+    pub density: f64,
+}
+
+/// A finding that does not stop the study: the field it is about and what it means.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Warning {
+    pub field: String,
+    pub message: String,
+}
+
+impl std::fmt::Display for Warning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: {}", self.field, self.message)
+    }
 }
 
 /// A named pinion torque.
@@ -106,6 +140,9 @@ pub struct GearReliefBox {
     pub root_end_roll: f64,
     /// Roll angle of the tip: where the tip relief reaches its magnitude.
     pub tip_roll: f64,
+    /// Forms of the tip and root ramps.
+    pub tip_shape: ReliefShape,
+    pub root_shape: ReliefShape,
 }
 
 /// The 8-dimensional design space: per gear (pinion, gear) tip start, tip magnitude, root start,
@@ -155,6 +192,8 @@ impl ReliefBox {
             root_start_roll: q[2],
             root_end_roll: b.root_end_roll,
             root_magnitude: q[3],
+            tip_shape: b.tip_shape,
+            root_shape: b.root_shape,
         };
         [one(&self.gears[0], &p[0..4]), one(&self.gears[1], &p[4..8])]
     }
@@ -176,7 +215,11 @@ impl ReliefBox {
 
     /// No modification, landmarks kept.
     pub fn unmodified(&self) -> [Relief; 2] {
-        let none = |b: &GearReliefBox| Relief::none(b.tip_roll, b.root_end_roll);
+        let none = |b: &GearReliefBox| Relief {
+            tip_shape: b.tip_shape,
+            root_shape: b.root_shape,
+            ..Relief::none(b.tip_roll, b.root_end_roll)
+        };
         [none(&self.gears[0]), none(&self.gears[1])]
     }
 }
@@ -218,6 +261,26 @@ pub struct Objective {
     /// The frequency response behind `dte_rms_worst_stable`: `dynamics.frf` with the
     /// objective's changes.
     pub frf: crate::dynamics::continuation::FrfSettings,
+    /// For a robust objective, its quantile over tolerance samples; `None`: nominal profile.
+    pub quantile: Option<Quantile>,
+}
+
+/// The q-quantile over K tolerance samples that makes an objective robust.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Quantile {
+    /// In (0, 1).
+    pub q: f64,
+    /// K ≥ 2.
+    pub samples: usize,
+}
+
+impl Quantile {
+    /// "P90 over 64 tolerance samples".
+    pub fn label(&self) -> String {
+        // Rounded to 1e-6 %, so that 0.9 reads P90, not P90.00000000000001.
+        let percent = (1e8 * self.q).round() / 1e6;
+        format!("P{percent} over {} tolerance samples", self.samples)
+    }
 }
 
 /// A named optimizer configuration.
@@ -233,6 +296,18 @@ pub struct ToleranceSettings {
     pub harmonics: usize,
     pub samples: usize,
     pub own_stiffness: bool,
+}
+
+/// The optimizer benchmark (see [`raw::RawBenchmark`]): names already resolved.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Benchmark {
+    /// Optimized cases, in the order given.
+    pub cases: Vec<String>,
+    /// Optimizer names, the reference first.
+    pub optimizers: Vec<String>,
+    /// Seeds of the runs: `seed`, `seed + 1`, … (as many as asked).
+    pub seeds: usize,
+    pub budgets: Vec<usize>,
 }
 
 /// Published values of the study's source (see [`raw::RawPaper`]).
@@ -303,19 +378,54 @@ impl Study {
     }
 }
 
+/// One file a study was read from.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SourceFile {
+    /// The path it was opened at.
+    pub path: PathBuf,
+    /// Its bytes, unchanged.
+    pub bytes: Vec<u8>,
+}
+
+/// Where a study came from: every file read, and the study they resolve to.
+#[derive(Debug, Clone)]
+pub struct StudySource {
+    /// The study file as given, then each file it extends, in the order of the chain.
+    pub files: Vec<SourceFile>,
+    /// The study as resolved: `extends` merged and every default filled in, in the file's
+    /// units and keys ([`resolved_text`] writes it).
+    pub resolved: raw::RawStudy,
+}
+
 /// Reads, parses and validates a study file.
 pub fn load(path: &Path) -> Result<Study, StudyError> {
+    load_with_source(path).map(|(study, _)| study)
+}
+
+/// Reads, parses and validates a study file, and returns the files it was read from and the
+/// study as resolved, for an archive that must reproduce it.
+pub fn load_with_source(path: &Path) -> Result<(Study, StudySource), StudyError> {
     let bytes = std::fs::read(path).map_err(|source| StudyError::Read {
         path: path.to_path_buf(),
         source,
     })?;
-    let text = String::from_utf8(bytes).map_err(|_| StudyError::Parse {
+    let text = String::from_utf8(bytes.clone()).map_err(|_| StudyError::Parse {
         path: "(file)".into(),
         message: "the study file is not valid UTF-8".into(),
     })?;
-    let mut study = match extends::merged(&text, path)? {
-        Some(value) => parse_value(value)?,
-        None => parse(&text)?,
+    let mut files = vec![SourceFile {
+        path: path.to_path_buf(),
+        bytes,
+    }];
+    let (raw, mut study) = match extends::merged(&text, path)? {
+        Some((value, bases)) => {
+            files.extend(bases.into_iter().map(|(path, text)| SourceFile {
+                path,
+                bytes: text.into_bytes(),
+            }));
+            parse_value(value)?
+        }
+        None => parse_raw(&text)?,
     };
     if let Some(t) = &study.templates
         && t.is_relative()
@@ -323,25 +433,40 @@ pub fn load(path: &Path) -> Result<Study, StudyError> {
     {
         study.templates = Some(dir.join(t));
     }
-    Ok(study)
+    let resolved = resolved::with_defaults(&raw, &study);
+    Ok((study, StudySource { files, resolved }))
+}
+
+/// The resolved study as a YAML document, with a header comment saying what it is.
+pub fn resolved_text(resolved: &raw::RawStudy) -> String {
+    format!(
+        "# The study as resolved by spurlab {}: `extends` merged and every default filled in\n\
+         # (null: none). `spurlab run` and `spurlab reproduce` read it like any study file.\n{}",
+        env!("CARGO_PKG_VERSION"),
+        serde_yaml::to_string(resolved).expect("a raw study serializes")
+    )
 }
 
 /// Parses and validates study text.
 pub fn parse(text: &str) -> Result<Study, StudyError> {
+    parse_raw(text).map(|(_, study)| study)
+}
+
+fn parse_raw(text: &str) -> Result<(raw::RawStudy, Study), StudyError> {
     let raw = raw_study(serde_yaml::Deserializer::from_str(text))?;
     let mut study = from_raw(&raw)?;
     study.source_hash = blake3::hash(text.as_bytes()).to_hex().to_string();
-    Ok(study)
+    Ok((raw, study))
 }
 
 /// Validates a study merged from several files (`extends`); its hash is that of the merged
 /// document.
-fn parse_value(value: serde_yaml::Value) -> Result<Study, StudyError> {
+fn parse_value(value: serde_yaml::Value) -> Result<(raw::RawStudy, Study), StudyError> {
     let text = serde_yaml::to_string(&value).expect("a YAML value serializes");
     let raw = raw_study(value)?;
     let mut study = from_raw(&raw)?;
     study.source_hash = blake3::hash(text.as_bytes()).to_hex().to_string();
-    Ok(study)
+    Ok((raw, study))
 }
 
 /// The raw study from a YAML deserializer, errors naming the field.

@@ -8,6 +8,8 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+use crate::gear::ReliefShape;
+
 /// Top level of a study file.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -40,6 +42,9 @@ pub struct RawStudy {
     /// Manufacturing tolerances (section 4.4).
     #[serde(default)]
     pub tolerance: Option<RawTolerance>,
+    /// A many-seed benchmark of optimizers on the objectives of some optimized cases.
+    #[serde(default)]
+    pub benchmark: Option<RawBenchmark>,
     /// Report settings.
     #[serde(default)]
     pub report: RawReport,
@@ -56,6 +61,11 @@ pub struct RawStudy {
 pub struct RawPair {
     /// Operating center distance.
     pub center_distance_mm: f64,
+    /// Normal backlash j_bn of the pair at the operating center distance, as a drawing gives it
+    /// (= 2b on the line of action). The teeth are thinned equally to give it; exclusive with the
+    /// gears' `thickness_allowance_um`. Default: none (the backlash of the center distance).
+    #[serde(default)]
+    pub normal_backlash_um: Option<f64>,
     /// The driving gear (index 1 in the paper).
     pub pinion: RawGear,
     /// The driven gear (index 2).
@@ -71,6 +81,12 @@ pub struct RawGear {
     pub pressure_angle_deg: f64,
     /// Addendum modification x·m (positive away from the center).
     pub profile_shift_mm: f64,
+    /// Tooth thickness allowance: how much thinner than nominal the tooth is cut, as an arc on
+    /// the reference circle (the drawing's tooth thickness deviation, as a positive number).
+    /// Default 0.
+    #[serde(default)]
+    pub thickness_allowance_um: Option<f64>,
+    /// Face width; the gears load the smaller of the two.
     pub face_width_mm: f64,
     /// Tip radius of the rack cutter (hob).
     pub hob_tip_radius_mm: f64,
@@ -79,10 +95,16 @@ pub struct RawGear {
     pub root_diameter_mm: f64,
     /// Bore diameter; the FE model is fixed there.
     pub bore_diameter_mm: f64,
-    /// Mass (reported only; the dynamics uses the inertia).
-    pub mass_kg: f64,
-    /// Polar moment of inertia about the gear axis.
-    pub inertia_kg_m2: f64,
+    /// Mass (reported only; the dynamics uses the inertia). Default: the solid disc between the
+    /// bore and the reference circle ([`crate::gear::solid_disc`]).
+    #[serde(default)]
+    pub mass_kg: Option<f64>,
+    /// Polar moment of inertia about the gear axis. Default: the same solid disc.
+    #[serde(default)]
+    pub inertia_kg_m2: Option<f64>,
+    /// Density for the solid-disc mass and inertia. Default: steel, 7850 kg/m³.
+    #[serde(default)]
+    pub density_kg_m3: Option<f64>,
     pub youngs_modulus_mpa: f64,
     pub poisson_ratio: f64,
 }
@@ -152,9 +174,15 @@ pub struct RawReliefBox {
     /// Roll angle where the root relief reaches its magnitude; default: the TIF.
     #[serde(default)]
     pub root_end_roll_deg: Option<RawRollBound>,
+    /// Form of the tip ramp of every design in the box (`linear`, the default, or `parabolic`).
+    #[serde(default)]
+    pub tip_shape: ReliefShape,
+    /// Form of the root ramp.
+    #[serde(default)]
+    pub root_shape: ReliefShape,
 }
 
-/// Fixed linear tip and root relief of one gear.
+/// Fixed tip and root relief of one gear.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct RawRelief {
@@ -162,6 +190,12 @@ pub struct RawRelief {
     pub tip_magnitude_um: f64,
     pub root_start_roll_deg: f64,
     pub root_magnitude_um: f64,
+    /// Form of the tip ramp; default: the relief box's.
+    #[serde(default)]
+    pub tip_shape: Option<ReliefShape>,
+    /// Form of the root ramp; default: the relief box's.
+    #[serde(default)]
+    pub root_shape: Option<ReliefShape>,
 }
 
 /// Fixed modifications of both gears.
@@ -173,8 +207,7 @@ pub struct RawPairRelief {
 }
 
 /// What profile a case uses: `none`, `{fixed: {...}}` or `{from_case: NAME}`.
-#[derive(Debug, Clone, Serialize, PartialEq)]
-#[serde(rename_all = "snake_case")]
+#[derive(Debug, Clone, PartialEq)]
 pub enum RawModifications {
     /// Pure involute (case A).
     None,
@@ -196,6 +229,25 @@ struct RawModificationsMap {
 
 // By hand because the YAML crate writes externally tagged enums as `!tag` values, not as the
 // one-key maps a study author writes.
+impl Serialize for RawModifications {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        match self {
+            RawModifications::None => s.serialize_str("none"),
+            RawModifications::Fixed(f) => {
+                let mut m = s.serialize_map(Some(1))?;
+                m.serialize_entry("fixed", f)?;
+                m.end()
+            }
+            RawModifications::FromCase(c) => {
+                let mut m = s.serialize_map(Some(1))?;
+                m.serialize_entry("from_case", c)?;
+                m.end()
+            }
+        }
+    }
+}
+
 impl<'de> Deserialize<'de> for RawModifications {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         struct Visitor;
@@ -259,9 +311,10 @@ pub struct RawSte {
     #[serde(default)]
     pub mesh: crate::fe::MeshLevel,
     /// Teeth modelled in each gear's FE mesh (odd; the rest of the body is a toothless ring).
-    /// Default: [`crate::fe::FeSettings::default`].
-    #[serde(default = "default_sector_teeth")]
-    pub sector_teeth: usize,
+    /// Default: enough for the load-extended contact ratio at the largest load,
+    /// [`crate::gear::LoadedContact::sector_teeth`]; a smaller value gives a warning.
+    #[serde(default)]
+    pub sector_teeth: Option<usize>,
     /// Sample points per flank in the compliance table. Default: [`crate::fe::FeSettings::default`].
     #[serde(default = "default_flank_points")]
     pub flank_points: usize,
@@ -274,7 +327,7 @@ impl Default for RawSte {
             compliance: crate::fe::ComplianceModel::default(),
             reference_compliance: None,
             mesh: crate::fe::MeshLevel::default(),
-            sector_teeth: default_sector_teeth(),
+            sector_teeth: None,
             flank_points: default_flank_points(),
         }
     }
@@ -282,9 +335,6 @@ impl Default for RawSte {
 
 fn default_positions() -> usize {
     15
-}
-fn default_sector_teeth() -> usize {
-    crate::fe::FeSettings::default().sector_teeth
 }
 fn default_flank_points() -> usize {
     crate::fe::FeSettings::default().flank_points
@@ -344,6 +394,29 @@ pub struct RawObjective {
     /// Description for reports.
     #[serde(default)]
     pub title: Option<String>,
+    /// Make the objective robust: its `q`-quantile over tolerance samples of the k-chart
+    /// (needs a `tolerance` section). Default none: the nominal profile.
+    #[serde(default)]
+    pub quantile: Option<RawQuantile>,
+}
+
+/// A robust objective's quantile over manufacturing errors ([`crate::tolerance::robust`]).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawQuantile {
+    /// The quantile, in (0, 1). Default 0.9.
+    #[serde(default = "default_quantile_q")]
+    pub q: f64,
+    /// Tolerance samples K (the same K draws for every design), ≥ 2. Default 64.
+    #[serde(default = "default_quantile_samples")]
+    pub samples: usize,
+}
+
+fn default_quantile_q() -> f64 {
+    0.9
+}
+fn default_quantile_samples() -> usize {
+    64
 }
 
 /// Manufacturing tolerances of section 4.4.
@@ -370,6 +443,30 @@ pub struct RawTolerance {
     /// nominal k(t) and adds only e(t)). Default false.
     #[serde(default)]
     pub own_stiffness: bool,
+}
+
+/// The optimizer benchmark ([`crate::optimize::benchmark`]).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawBenchmark {
+    /// Optimized cases whose objective and design space are benchmarked.
+    pub cases: Vec<String>,
+    /// Optimizers (names in `optimizers`); the first is the reference of the median target.
+    pub optimizers: Vec<String>,
+    /// Runs per optimizer and budget, from seeds `seed`, `seed + 1`, …; ≥ 2. Default 15.
+    #[serde(default = "default_benchmark_seeds")]
+    pub seeds: usize,
+    /// Budgets in requested points; each optimizer's settings are cut to each (the GA keeps its
+    /// population and runs fewer generations). Default `[3050, 305]`.
+    #[serde(default = "default_benchmark_budgets")]
+    pub budgets: Vec<usize>,
+}
+
+fn default_benchmark_seeds() -> usize {
+    15
+}
+fn default_benchmark_budgets() -> Vec<usize> {
+    vec![3050, 305]
 }
 
 /// Report settings.

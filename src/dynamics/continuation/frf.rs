@@ -27,7 +27,7 @@
 //! asked speeds, computed in parallel, are collected in order.
 
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::arclength::{
     COLLAPSE_GAP, Direction, End, Point, Vec3, divisor_gap, follow, tangent, unknowns,
@@ -40,7 +40,7 @@ use crate::dynamics::ode::State;
 use crate::dynamics::{DynamicsError, GearMesh, Initial, Sweep};
 
 /// Where a branch started.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Source {
     /// The linear-regime orbit at the lowest speed.
@@ -90,7 +90,7 @@ pub fn seeds_of(sweep: &Sweep) -> Vec<Seed> {
 }
 
 /// One computed point of a branch.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FrfPoint {
     pub rpm: f64,
     pub mesh_frequency_ratio: f64,
@@ -106,22 +106,22 @@ pub struct FrfPoint {
     /// (x̄, x̄') at mesh phase 0.
     pub poincare: State,
     /// The bifurcation located at this point.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bifurcation: Option<Kind>,
 }
 
 /// How a branch started.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Start {
     pub source: Source,
     pub rpm: f64,
     /// The branch whose period doubling it started from.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub parent: Option<usize>,
 }
 
 /// How one end of a branch came about.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum EndKind {
     /// The speed range's bound.
@@ -144,17 +144,17 @@ pub enum EndKind {
 }
 
 /// One end of a branch.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BranchEnd {
     pub kind: EndKind,
     pub rpm: f64,
     /// The other branch (`joined`) or the divisor period (`collapsed`).
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub other: Option<usize>,
 }
 
 /// A branch of period-n orbits, its points ordered along the arclength.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FrfBranch {
     pub period: u32,
     pub start: Start,
@@ -164,7 +164,7 @@ pub struct FrfBranch {
 }
 
 /// A located bifurcation.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Bifurcation {
     pub kind: Kind,
     /// Index into [`Frf::branches`].
@@ -174,21 +174,21 @@ pub struct Bifurcation {
     pub rms: f64,
     pub multipliers: [[f64; 2]; 2],
     /// For a period doubling: the doubled branch started there, or the one it joins.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub doubled_branch: Option<usize>,
 }
 
 /// A failure, with the branch it belongs to (none for a start that produced no branch).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FrfFailure {
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub branch: Option<usize>,
     pub rpm: f64,
     pub message: String,
 }
 
 /// One orbit at an asked speed.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AtOrbit {
     pub branch: usize,
     pub period: u32,
@@ -202,17 +202,17 @@ pub struct AtOrbit {
 }
 
 /// All the orbits of the computed branches at one asked speed.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AtSpeed {
     pub rpm: f64,
     pub orbits: Vec<AtOrbit>,
     /// Crossings whose Newton iteration failed.
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub failures: Vec<FrfFailure>,
 }
 
 /// How the sweeps' attractors were used.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct SeedCounts {
     /// Periodic attractors offered (of period ≤ max_period).
     pub offered: usize,
@@ -227,7 +227,7 @@ pub struct SeedCounts {
 }
 
 /// The frequency response of one model over a speed range.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Frf {
     pub settings: FrfSettings,
     pub rpm_min: f64,
@@ -239,7 +239,7 @@ pub struct Frf {
     pub seeds: SeedCounts,
     pub failures: Vec<FrfFailure>,
     /// The orbits at the asked speeds (none asked: empty).
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub at: Vec<AtSpeed>,
 }
 
