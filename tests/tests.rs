@@ -10,6 +10,9 @@ mod convergence;
 /// `spurlab diff` and `spurlab reproduce` on the committed archives and the quick study: the
 /// grouped summary, the page with overlays, self-contained archives, bad archives.
 mod diff;
+/// The frequency response of the paper's case A: every perturbed-start point on a computed
+/// stable branch, every jump of the up/down sweeps at a fold or period doubling.
+mod frf;
 /// `spurlab geometry` against the paper's Table 2.
 mod geometry;
 /// The example studies from the literature against their published values.

@@ -8,7 +8,10 @@ use std::sync::Arc;
 use crate::contact::{
     ContactOptions, FeLocalContact, FlankProfile, SteEvaluator, SteObjectives, SteResult,
 };
-use crate::dynamics::{GearMesh, Harmonic, MeshParameters, Sweep, SweepSettings, sweep};
+use crate::dynamics::continuation::{Frf, FrfSettings, gear_frf, worst_stable_mean};
+use crate::dynamics::{
+    GearMesh, Harmonic, Initial, MeshParameters, PERTURBED_START, Sweep, SweepSettings, sweep,
+};
 use crate::fe::GearCompliance;
 use crate::gear::Relief;
 use crate::study::{Objective, ObjectiveKind, Quantile, Study};
@@ -77,6 +80,46 @@ impl<'a> Engine<'a> {
         sweep(&mesh, settings).map_err(|e| e.to_string())
     }
 
+    /// The frequency response of the design and torque of `ste` with `settings`, seeded by the
+    /// perturbed-start and the up/down continuation sweeps of `base`'s speeds and tolerances:
+    /// those of `given` whose settings match are reused, the others are run here. With the
+    /// orbits at the speeds `at_rpm`.
+    pub fn frf(
+        &self,
+        ste: &SteResult,
+        settings: &FrfSettings,
+        base: &SweepSettings,
+        given: &[&Sweep],
+        at_rpm: &[f64],
+    ) -> Result<Frf, String> {
+        let perturbed = match base.initial {
+            Initial::Perturbed { .. } => *base,
+            Initial::Continuation => SweepSettings {
+                initial: PERTURBED_START,
+                ..*base
+            },
+        };
+        let continuation = SweepSettings {
+            initial: Initial::Continuation,
+            ..*base
+        };
+        let mut owned = Vec::new();
+        for s in [perturbed, continuation] {
+            if !given.iter().any(|g| g.settings == s) {
+                owned.push(self.sweep(ste, &s)?);
+            }
+        }
+        let mut seeds: Vec<&Sweep> = given
+            .iter()
+            .copied()
+            .filter(|g| g.settings == perturbed || g.settings == continuation)
+            .collect();
+        seeds.extend(owned.iter());
+        seeds.sort_by_key(|s| matches!(s.settings.initial, Initial::Continuation));
+        let mesh = self.mesh(ste, Vec::new())?;
+        gear_frf(&mesh, settings, &seeds, at_rpm).map_err(|e| e.to_string())
+    }
+
     /// The value of `objective` for `relief`: STE measures in µm, DTE RMS in units of b (x̄),
     /// each the mean over the objective's loads; for a robust objective, its quantile over the
     /// tolerance samples ([`crate::tolerance::robust`]).
@@ -107,6 +150,19 @@ impl<'a> Engine<'a> {
                 }
                 Ok(total / objective.loads.len() as f64)
             }
+            ObjectiveKind::DteRmsWorstStable => {
+                let mut total = 0.0;
+                for torque in self.torques(objective) {
+                    let ste = self.ste(relief, torque)?;
+                    let sw = self.sweep(&ste, &objective.sweep)?;
+                    sw.mean_rms().map_err(|e| e.to_string())?;
+                    let mesh = self.mesh(&ste, Vec::new())?;
+                    let frf =
+                        gear_frf(&mesh, &objective.frf, &[&sw], &[]).map_err(|e| e.to_string())?;
+                    total += worst_stable_mean(&frf, &[&sw]);
+                }
+                Ok(total / objective.loads.len() as f64)
+            }
         }
     }
 
@@ -129,7 +185,7 @@ impl<'a> Engine<'a> {
         let pick: fn(&SteObjectives) -> f64 = match objective.kind {
             ObjectiveKind::StePeakToPeak => |o| o.peak_to_peak,
             ObjectiveKind::SteHarmonicMean => |o| o.mean_harmonic_amplitude,
-            ObjectiveKind::DteRmsMean => {
+            ObjectiveKind::DteRmsMean | ObjectiveKind::DteRmsWorstStable => {
                 return Err(format!("objective {} is not static", objective.name));
             }
         };
@@ -203,6 +259,10 @@ impl<'a> Engine<'a> {
                     &sample,
                 )
             }
+            ObjectiveKind::DteRmsWorstStable => Err(format!(
+                "objective {}: a quantile of the worst stable response is not offered",
+                objective.name
+            )),
         }
     }
 }

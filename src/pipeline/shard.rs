@@ -140,18 +140,19 @@ pub fn plan(study: &Study, selected: &[String]) -> Vec<Unit> {
 /// one contact analysis at one load, and one speed of a sweep.
 const STE_S: f64 = 3e-5;
 const SPEED_S: f64 = 2e-3;
+/// A frequency response (continuation of the branches its sweeps seed) costs about as much as
+/// this many sweeps of the same speeds (BENCHMARKS.md, group `frf`).
+const FRF_SWEEPS: f64 = 4.0;
 
 /// Estimated cost (s) of one evaluation of the objective named `name`: a contact analysis per
 /// load for the static kinds, and for any other kind a sweep per load too.
 fn objective_cost(study: &Study, name: &str) -> f64 {
     let objective = &study.objectives[name];
-    let per_load = if matches!(
-        objective.kind,
-        ObjectiveKind::StePeakToPeak | ObjectiveKind::SteHarmonicMean
-    ) {
-        STE_S
-    } else {
-        STE_S + objective.sweep.speeds as f64 * SPEED_S
+    let sweep = objective.sweep.speeds as f64 * SPEED_S;
+    let per_load = match objective.kind {
+        ObjectiveKind::StePeakToPeak | ObjectiveKind::SteHarmonicMean => STE_S,
+        ObjectiveKind::DteRmsMean => STE_S + sweep,
+        ObjectiveKind::DteRmsWorstStable => STE_S + (1.0 + FRF_SWEEPS) * sweep,
     };
     // A robust objective evaluates every tolerance sample of every design.
     let samples = objective.quantile.map_or(1, |q| q.samples);
@@ -222,7 +223,8 @@ pub fn cost(study: &Study, unit: &Unit) -> f64 {
     };
     let per_load = stes * STE_S
         + if case.sweep { sweep } else { 0.0 }
-        + if case.continuation { 2.0 * sweep } else { 0.0 };
+        + if case.continuation { 2.0 * sweep } else { 0.0 }
+        + if case.frf { FRF_SWEEPS * sweep } else { 0.0 };
     total + per_load * case.loads.len() as f64
 }
 

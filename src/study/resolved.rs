@@ -56,6 +56,14 @@ pub(super) fn with_defaults(raw: &RawStudy, study: &Study) -> RawStudy {
                     o.sweep = Some(m);
                 }
             }
+            RawObjectiveKind::DteRmsWorstStable => {
+                if let Ok(serde_yaml::Value::Mapping(m)) = serde_yaml::to_value(v.sweep) {
+                    o.sweep = Some(m);
+                }
+                if let Ok(serde_yaml::Value::Mapping(m)) = serde_yaml::to_value(v.frf) {
+                    o.frf = Some(m);
+                }
+            }
             RawObjectiveKind::StePeakToPeak => {}
         }
     }
@@ -146,6 +154,7 @@ mod tests {
                     || (p.starts_with(".objectives.")
                         && (p.ends_with(".harmonics")
                             || p.ends_with(".sweep")
+                            || p.ends_with(".frf")
                             || p.ends_with(".quantile")))
                     || (p.starts_with(".optimizers.") && p.ends_with(".lambda"))
             };
@@ -154,6 +163,9 @@ mod tests {
                 match v.kind {
                     SteHarmonicMean => assert!(v.harmonics.is_some(), "{name}: {o}"),
                     DteRmsMean => assert!(v.sweep.is_some(), "{name}: {o}"),
+                    DteRmsWorstStable => {
+                        assert!(v.sweep.is_some() && v.frf.is_some(), "{name}: {o}")
+                    }
                     StePeakToPeak => {}
                 }
             }

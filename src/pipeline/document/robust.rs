@@ -310,6 +310,9 @@ fn lower_first_measure(o: &crate::study::Objective) -> String {
             o.harmonics
         ),
         crate::study::ObjectiveKind::DteRmsMean => format!("the speed-averaged DTE RMS{over}"),
+        crate::study::ObjectiveKind::DteRmsWorstStable => {
+            format!("the speed-averaged worst stable DTE RMS{over}")
+        }
     }
 }
 
