@@ -135,12 +135,15 @@ fn unknown_case_reference_is_rejected() {
 fn bad_optimizer_settings_are_rejected() {
     rejects(
         "npop",
-        &paper_with("n_pop: 50", "n_pop: 1"),
+        &paper_with("n_pop: 50\n    n_iter: 60", "n_pop: 1\n    n_iter: 60"),
         &["optimizers.ga.n_pop", "at least 2"],
     );
     rejects(
         "pm",
-        &paper_with("p_m: 0.4", "p_m: 1.4"),
+        &paper_with(
+            "n_iter: 60\n    p_c: 1.0\n    p_m: 0.4",
+            "n_iter: 60\n    p_c: 1.0\n    p_m: 1.4",
+        ),
         &["optimizers.ga.p_m", "[0, 1]"],
     );
     rejects(

@@ -177,13 +177,15 @@ fn a_damping_change_shows_in_the_rms_case_by_case() {
             assert!(sweep["beyond"].as_u64().unwrap() > 0);
             checked += 1;
         }
-        // The statics did not move, except where the profile is the optimum of the DTE.
-        let dynamic_optimum = result["optimization"]["objective"] == "dte_rms_loads";
+        // The statics did not move, except perhaps where the profile is an optimum of the DTE
+        // (the quick study's small GA may land on the same design under either damping).
+        let dynamic_optimum = result["optimization"]["objective"]
+            .as_str()
+            .is_some_and(|o| o.starts_with("dte_"));
         for st in g["stages"].as_array().unwrap() {
             let stage = st["name"].as_str().unwrap();
-            if stage.starts_with("STE ") {
-                let moved = st["beyond"].as_u64().unwrap() > 0;
-                assert_eq!(moved, dynamic_optimum, "{group} {stage}");
+            if stage.starts_with("STE ") && !dynamic_optimum {
+                assert_eq!(st["beyond"].as_u64(), Some(0), "{group} {stage}");
             }
         }
         assert!(html.contains(&format!("Headline quantities of {group}.")));

@@ -52,8 +52,8 @@ use crate::report::{Manifest, write_atomically};
 use crate::study::{CaseProfile, ObjectiveKind, Study};
 use crate::tolerance::SampleOutcome;
 
-use super::cases::{self, CaseRun};
 use super::benchmark::CaseBenchmark;
+use super::cases::{self, CaseRun};
 use super::{RunOptions, Setup};
 
 /// Format name in `shard.json`.
@@ -381,7 +381,11 @@ impl Payload {
         for (case, samples) in &self.samples {
             units.extend(samples.iter().map(|(s, _)| Unit::Sample(case.clone(), *s)));
         }
-        units.extend(self.benchmarks.iter().map(|b| Unit::Benchmark(b.case.clone())));
+        units.extend(
+            self.benchmarks
+                .iter()
+                .map(|b| Unit::Benchmark(b.case.clone())),
+        );
         UnitList::new(&units)
     }
 }
@@ -631,7 +635,10 @@ mod tests {
         let selected: Vec<String> = study.cases.iter().map(|c| c.name.clone()).collect();
         let all = plan(&study, &selected);
         let benchmarks = study.benchmark.as_ref().map_or(0, |b| b.cases.len());
-        assert!(benchmarks > 0, "the paper's study benchmarks its optimizers");
+        assert!(
+            benchmarks > 0,
+            "the paper's study benchmarks its optimizers"
+        );
         assert_eq!(
             all.len(),
             selected.len() + 200 + benchmarks,

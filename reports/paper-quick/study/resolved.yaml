@@ -89,7 +89,7 @@ dynamics:
   damping_ratio: 0.01
   lambda_per_m: 100000000.0
   sweep:
-    rpm_min: 500.0
+    rpm_min: 4000.0
     rpm_max: 25000.0
     speeds: 24
     initial:
@@ -106,6 +106,24 @@ dynamics:
     record_periods: 32
     extrapolate: true
     max_steps: 5000000
+  frf:
+    rtol: 0.00001
+    atol: 1e-7
+    max_steps: 1000000
+    liouville_target: 0.0001
+    layer_step: 4.0
+    newton_tol: 0.0001
+    newton_iterations: 8
+    step_initial: 0.2
+    step_min: 1e-7
+    step_max: 2.0
+    max_turn_deg: 45.0
+    max_multiplier_change: 1.0
+    max_period: 1
+    max_switch_period: 4
+    max_points: 200
+    switch_offset: 0.01
+    max_amplitude: 5.0
 objectives:
   dte_rms_loads:
     kind: dte_rms_mean
@@ -115,7 +133,7 @@ objectives:
     - p33
     harmonics: null
     sweep:
-      rpm_min: 500.0
+      rpm_min: 4000.0
       rpm_max: 25000.0
       speeds: 12
       initial:
@@ -132,7 +150,53 @@ objectives:
       record_periods: 32
       extrapolate: true
       max_steps: 5000000
+    frf: null
     title: DTE RMS averaged over 500-25000 rpm and three loads (case E)
+    quantile: null
+  dte_worst_loads:
+    kind: dte_rms_worst_stable
+    loads:
+    - nominal
+    - p66
+    - p33
+    harmonics: null
+    sweep:
+      rpm_min: 4000.0
+      rpm_max: 25000.0
+      speeds: 12
+      initial:
+        kind: perturbed
+        x_bar: 0.0
+        v_bar: 0.0
+      method: radau5
+      rtol: 1e-6
+      atol: 1e-8
+      steady_tol: 1e-6
+      max_periods: 3000
+      max_decay: 30.0
+      max_subharmonic: 8
+      record_periods: 32
+      extrapolate: true
+      max_steps: 5000000
+    frf:
+      rtol: 0.00001
+      atol: 1e-7
+      max_steps: 1000000
+      liouville_target: 0.0001
+      layer_step: 4.0
+      newton_tol: 0.0001
+      newton_iterations: 8
+      step_initial: 0.2
+      step_min: 1e-7
+      step_max: 2.0
+      max_turn_deg: 45.0
+      max_multiplier_change: 1.0
+      max_period: 1
+      max_switch_period: 2
+      max_points: 200
+      switch_offset: 0.01
+      max_amplitude: 5.0
+    title: largest DTE RMS among the stable responses, averaged over 500-25000 rpm and three loads (case E_worst)
     quantile: null
   ste_h7:
     kind: ste_harmonic_mean
@@ -140,6 +204,7 @@ objectives:
     - nominal
     harmonics: 7
     sweep: null
+    frf: null
     title: mean of the first 7 STE harmonics at nominal load (case C)
     quantile: null
   ste_h7_loads:
@@ -150,6 +215,7 @@ objectives:
     - p33
     harmonics: 7
     sweep: null
+    frf: null
     title: mean of the first 7 STE harmonics over three loads (case D)
     quantile: null
   ste_h7_loads_p90:
@@ -160,6 +226,7 @@ objectives:
     - p33
     harmonics: 7
     sweep: null
+    frf: null
     title: P90 over 64 tolerance samples of the mean of the first 7 STE harmonics over three loads (case G)
     quantile:
       q: 0.9
@@ -170,6 +237,7 @@ objectives:
     - nominal
     harmonics: null
     sweep: null
+    frf: null
     title: STE peak-to-peak at nominal load (case B)
     quantile: null
 optimizers:
@@ -195,6 +263,19 @@ optimizers:
     method: ga
     n_pop: 8
     n_iter: 3
+    p_c: 1.0
+    p_m: 0.4
+    c_mult: 1.5
+    bits: 10
+    coding: gray
+    selection: sus
+    crossover: single_point
+    mutation: per_string
+    elitism: 1
+  ga_worst:
+    method: ga
+    n_pop: 4
+    n_iter: 1
     p_c: 1.0
     p_m: 0.4
     c_mult: 1.5
@@ -255,6 +336,7 @@ cases:
     - p33
     sweep: true
     continuation: true
+    frf: true
     monte_carlo: false
   B:
     title: Optimum of STE peak-to-peak at nominal load
@@ -269,6 +351,7 @@ cases:
     - nominal
     sweep: true
     continuation: false
+    frf: false
     monte_carlo: false
   C:
     title: Optimum of the first seven STE harmonics at nominal load
@@ -283,6 +366,7 @@ cases:
     - nominal
     sweep: true
     continuation: false
+    frf: false
     monte_carlo: false
   D:
     title: Static optimization over three loads
@@ -299,6 +383,7 @@ cases:
     - p33
     sweep: true
     continuation: false
+    frf: true
     monte_carlo: false
   D_paper:
     title: The paper's Table 4 case D optimum, evaluated here
@@ -325,6 +410,7 @@ cases:
     - p33
     sweep: true
     continuation: false
+    frf: false
     monte_carlo: false
   D_tip:
     title: Static optimization over three loads, tip relief only (the paper's closing suggestion)
@@ -341,6 +427,7 @@ cases:
     - p33
     sweep: true
     continuation: false
+    frf: false
     monte_carlo: false
   E:
     title: Dynamic optimization over three loads
@@ -357,6 +444,7 @@ cases:
     - p33
     sweep: true
     continuation: false
+    frf: true
     monte_carlo: false
   E_paper:
     title: The paper's Table 4 case E optimum, evaluated here
@@ -383,6 +471,23 @@ cases:
     - p33
     sweep: true
     continuation: false
+    frf: false
+    monte_carlo: false
+  E_worst:
+    title: Dynamic optimization over three loads against the worst stable response
+    modifications: null
+    optimize:
+      objective: dte_worst_loads
+      optimizer: ga_worst
+      compare: []
+      tip_only: false
+    loads:
+    - nominal
+    - p66
+    - p33
+    sweep: true
+    continuation: false
+    frf: true
     monte_carlo: false
   F:
     title: Case D with random manufacturing errors
@@ -393,6 +498,7 @@ cases:
     - nominal
     sweep: true
     continuation: false
+    frf: false
     monte_carlo: true
   G:
     title: 'Robust static optimization over three loads: the P90 under manufacturing errors'
@@ -409,4 +515,5 @@ cases:
     - p33
     sweep: true
     continuation: false
+    frf: false
     monte_carlo: true

@@ -99,7 +99,7 @@ pub(crate) fn tangent(orbit: &Orbit, reference: Vec3) -> Option<Vec3> {
         r0[0] * r1[1] - r0[1] * r1[0],
     ];
     let n = norm(c);
-    if !(n > 1e-14 * norm(r0) * norm(r1)) {
+    if n.is_nan() || n <= 1e-14 * norm(r0) * norm(r1) {
         return None;
     }
     let s = if dot(c, reference) < 0.0 { -1.0 } else { 1.0 };
@@ -140,7 +140,7 @@ pub(crate) fn correct<S: ForcedSystem>(
     let mut step = f64::INFINITY;
     for it in 1..=s.newton_iterations {
         let omega = u[2] / OMEGA_WEIGHT;
-        if !(omega > 0.0) {
+        if omega.is_nan() || omega <= 0.0 {
             return Err(ShootingError::NoConvergence {
                 omega,
                 iterations: it,
@@ -376,7 +376,7 @@ pub(crate) fn follow<S: ForcedSystem>(
         // Collapse onto a divisor period: close to it, or through it (the pitchfork's vertex,
         // where the difference of the iterates d periods apart changes sign).
         if let Some(d) = (1..period as usize)
-            .filter(|d| period as usize % d == 0)
+            .filter(|d| (period as usize).is_multiple_of(*d))
             .find(|&d| {
                 let (a, b) = (
                     iterate_difference(&cur.orbit, d),

@@ -545,7 +545,7 @@ impl<S: ForcedSystem> Builder<'_, S> {
         };
         // A long cycle of the sweep can be a shorter orbit that converged slowly.
         let orbit = match (1..seed.period as usize)
-            .filter(|d| seed.period as usize % d == 0)
+            .filter(|d| (seed.period as usize).is_multiple_of(*d))
             .find(|&d| divisor_gap(&orbit, d) < COLLAPSE_GAP)
         {
             Some(d) => match refine(self.system, seed.omega, d as u32, orbit.point(), s) {

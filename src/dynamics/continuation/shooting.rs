@@ -259,6 +259,7 @@ impl<M: OdeModel> OdeModel for Resolved<'_, M> {
 
 /// Solves the 6×6 system `k x = r` for three right-hand sides by Gaussian elimination with
 /// partial pivoting; `None` if `k` is singular.
+#[allow(clippy::needless_range_loop)] // Gaussian elimination reads best by row and column.
 fn solve6(mut k: [[f64; 6]; 6], mut r: [[f64; 3]; 6]) -> Option<[[f64; 3]; 6]> {
     for col in 0..6 {
         let p = (col..6).max_by(|&a, &b| k[a][col].abs().total_cmp(&k[b][col].abs()))?;
@@ -404,6 +405,7 @@ fn second_order_step(h: f64, jac: &[Mat2; 3], b: &[State; 3]) -> Option<(Mat2, S
 }
 
 /// [`step_derivatives`] by the full 6×6 system, `b` = −f/Ω at the stages.
+#[allow(clippy::needless_range_loop)] // stage i, component a: the block layout of the system.
 fn general_step(h: f64, jac: &[Mat2; 3], b: &[State; 3]) -> Option<(Mat2, State)> {
     let mut k = [[0.0; 6]; 6];
     let mut r = [[0.0; 3]; 6];
@@ -646,6 +648,7 @@ mod tests {
     use super::*;
 
     #[test]
+    #[allow(clippy::needless_range_loop)]
     fn the_second_order_elimination_solves_the_same_collocation_system() {
         // Stage Jacobians of a second-order system and an arbitrary forcing.
         let jac = [

@@ -106,6 +106,9 @@ fn jumps(frf: &Frf) -> Vec<(f64, BifurcationKind, bool)> {
 }
 
 /// The branch-curve figure of case `name` at `load` and its text.
+/// A stretch of one branch of constant stability: (period, stable, (rpm, RMS) points).
+type Run = (u32, bool, Vec<(f64, f64)>);
+
 fn load_figure(
     doc: &Doc,
     name: &str,
@@ -146,7 +149,7 @@ fn load_figure(
     );
     // One series per stretch of constant stability; the legend names each period once (on a
     // stable stretch) and the dashes once, in a grey sample.
-    let mut runs: Vec<(u32, bool, Vec<(f64, f64)>)> = vec![];
+    let mut runs: Vec<Run> = vec![];
     for b in &frf.branches {
         let mut run: Vec<(f64, f64)> = vec![];
         let mut stable = b.points.first().is_some_and(|p| p.stable);

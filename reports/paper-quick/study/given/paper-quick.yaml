@@ -6,12 +6,16 @@ name: paper-quick
 title: "Optimization methods for spur gear dynamics: cases A-G, reduced settings for tests and CI"
 
 ste: {mesh: coarse}
-dynamics: {sweep: {speeds: 24}}
+dynamics:
+  sweep: {speeds: 24, rpm_min: 4000}   # the frequency responses spend most of their time below 4000 rpm (long mesh periods)
+  frf: {rtol: 1.0e-5, atol: 1.0e-7, newton_tol: 1.0e-4, step_initial: 0.2, step_max: 2.0, max_turn_deg: 45, max_multiplier_change: 1.0, liouville_target: 1.0e-4, layer_step: 4.0, max_period: 1, max_points: 200}
 objectives:
   dte_rms_loads: {sweep: {speeds: 12}}
+  dte_worst_loads: {sweep: {speeds: 12}, frf: {rtol: 1.0e-5, atol: 1.0e-7, newton_tol: 1.0e-4, step_initial: 0.2, step_max: 2.0, max_turn_deg: 45, max_multiplier_change: 1.0, liouville_target: 1.0e-4, layer_step: 4.0, max_period: 1, max_points: 200}}
   ste_h7_loads_p90: {quantile: {samples: 4}}
 optimizers:
   ga: {n_pop: 8, n_iter: 3}
+  ga_worst: {n_pop: 4, n_iter: 1}
   cmaes: {max_evaluations: 32}
   de: {max_evaluations: 32, population: 8}
 benchmark: {seeds: 3, budgets: [32, 16]}

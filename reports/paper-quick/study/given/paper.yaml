@@ -67,6 +67,7 @@ dynamics:
     rpm_max: 25000
     speeds: 200
     initial: {kind: perturbed, x_bar: 0.0, v_bar: 0.0}   # section 4.1: at rest mid-backlash, released under load
+  frf: {}                               # not in the paper: frequency response by shooting and continuation (cases with frf: true); defaults: src/dynamics/continuation/settings.rs
 
 objectives:
   ste_pp:
@@ -88,6 +89,12 @@ objectives:
     loads: [nominal, p66, p33]
     sweep: {speeds: 50, rtol: 1.0e-6, atol: 1.0e-8}   # the objective's sweep: fewer speeds, looser tolerance (same mean RMS to 1e-4 on case A)
     title: "DTE RMS averaged over 500-25000 rpm and three loads (case E)"
+  dte_worst_loads:                      # not in the paper: the worst stable response instead of the perturbed start's
+    kind: dte_rms_worst_stable
+    loads: [nominal, p66, p33]
+    sweep: {speeds: 50, rtol: 1.0e-6, atol: 1.0e-8}   # case E's sweep: its attractors seed the FRF and count among the stable responses
+    frf: {rtol: 1.0e-6, atol: 1.0e-8, newton_tol: 1.0e-5, step_initial: 0.05, step_max: 0.5, max_turn_deg: 30, liouville_target: 1.0e-5, layer_step: 2.0, max_period: 4, max_switch_period: 2}   # a coarser FRF for the optimizer (BENCHMARKS.md)
+    title: "largest DTE RMS among the stable responses, averaged over 500-25000 rpm and three loads (case E_worst)"
   ste_h7_loads_p90:                     # not in the paper: case D's objective made robust
     kind: ste_harmonic_mean
     harmonics: 7
@@ -109,6 +116,19 @@ optimizers:
     selection: sus                      # not in the paper: stochastic universal sampling
     crossover: single_point             # not in the paper: Goldberg's simple GA
     elitism: 1                          # not in the paper
+  ga_worst:                             # Table 3 with fewer generations: one design of dte_worst_loads costs an FRF per load (BENCHMARKS.md)
+    method: ga
+    n_pop: 50
+    n_iter: 6
+    p_c: 1.0
+    p_m: 0.4
+    c_mult: 1.5
+    mutation: per_string
+    bits: 10
+    coding: gray
+    selection: sus
+    crossover: single_point
+    elitism: 1
   cmaes:                                # the stronger optimizer, on the GA's budget
     method: cmaes
     max_evaluations: 3050                 # n_pop x (n_iter + 1)
@@ -159,6 +179,7 @@ cases:
     modifications: none
     loads: [nominal, p66, p33]
     continuation: true                  # up and down sweeps beside the perturbed start (reading notes, 5)
+    frf: true                           # not in the paper: every branch of periodic orbits, stability, bifurcations
   B:
     title: "Optimum of STE peak-to-peak at nominal load"
     optimize: {objective: ste_pp, optimizer: ga, compare: [cmaes]}
@@ -171,10 +192,17 @@ cases:
     title: "Static optimization over three loads"
     optimize: {objective: ste_h7_loads, optimizer: ga, compare: [cmaes]}
     loads: [nominal, p66, p33]
+    frf: true
   E:
     title: "Dynamic optimization over three loads"
     optimize: {objective: dte_rms_loads, optimizer: ga}   # add compare: [cmaes] for the CMA-ES run beside it (about 3 more minutes)
     loads: [nominal, p66, p33]
+    frf: true
+  E_worst:
+    title: "Dynamic optimization over three loads against the worst stable response"
+    optimize: {objective: dte_worst_loads, optimizer: ga_worst}
+    loads: [nominal, p66, p33]
+    frf: true
   D_tip:
     title: "Static optimization over three loads, tip relief only (the paper's closing suggestion)"
     optimize: {objective: ste_h7_loads, optimizer: ga, compare: [cmaes], tip_only: true}
