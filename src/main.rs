@@ -126,6 +126,13 @@ enum Command {
         /// Override the study's seed in every shard.
         #[arg(long)]
         seed: Option<u64>,
+        /// Run only these cases (comma-separated) in every shard, plus the cases they take
+        /// modifications from.
+        #[arg(long, value_delimiter = ',')]
+        only: Option<Vec<String>>,
+        /// FE cache folder of the shards and the merge: one that the nodes share.
+        #[arg(long)]
+        cache: Option<PathBuf>,
         /// Submit the job with sbatch and print the job ids.
         #[arg(long)]
         submit: bool,
@@ -381,6 +388,8 @@ fn dispatch(command: Command) -> spurlab::Result<u8> {
             cpus_per_task,
             out,
             seed,
+            only,
+            cache,
             submit,
         } => {
             let options = spurlab::slurm::SlurmOptions {
@@ -390,6 +399,8 @@ fn dispatch(command: Command) -> spurlab::Result<u8> {
                 cpus_per_task,
                 out,
                 seed,
+                only,
+                cache,
             };
             let job = spurlab::slurm::write_job(&study, &options)?;
             println!(

@@ -3,7 +3,8 @@
 //!
 //! [`write_job`] writes, in the job folder `<DIR>.slurm/` beside the archive `DIR`:
 //! - `shards.sbatch`: `#SBATCH --array=0-(N-1)`; task K runs
-//!   `spurlab run STUDY --shard K/N --out parts/shard-K --threads <cpus per task>`;
+//!   `spurlab run STUDY --shard K/N --out parts/shard-K --threads <cpus per task>`, with the
+//!   given `--seed`, `--only` and `--cache`;
 //! - `merge.sbatch`: `spurlab merge parts/shard-0 … parts/shard-(N-1) --out DIR`, every part
 //!   named, so that a missing one is reported by name;
 //! - `submit.sh`: submits the array, then the merge with `--dependency=afterok:<array>` and
@@ -36,6 +37,10 @@ pub struct SlurmOptions {
     pub out: Option<PathBuf>,
     /// Passed to every shard: `--seed`.
     pub seed: Option<u64>,
+    /// Passed to every shard: `--only` (the merge takes the selection from the parts).
+    pub only: Option<Vec<String>>,
+    /// Passed to every shard and the merge: `--cache`, a folder the nodes share.
+    pub cache: Option<PathBuf>,
 }
 
 /// The files of a written job.
@@ -94,6 +99,16 @@ pub fn write_job(study_path: &Path, options: &SlurmOptions) -> Result<Job> {
         return Err(Error::Usage("--cpus-per-task: at least 1".into()));
     }
     let study = crate::study::load(study_path)?;
+    if let Some(name) = options
+        .only
+        .iter()
+        .flatten()
+        .find(|c| study.case(c).is_none())
+    {
+        return Err(Error::Usage(format!(
+            "--only: the study has no case `{name}`"
+        )));
+    }
     let study_path = std::fs::canonicalize(study_path)
         .map_err(|e| Error::io(format!("resolving {}", study_path.display()), e))?;
     let out = absolute(
@@ -129,6 +144,13 @@ pub fn write_job(study_path: &Path, options: &SlurmOptions) -> Result<Job> {
     let seed = options
         .seed
         .map_or(String::new(), |s| format!(" --seed {s}"));
+    let only = options.only.as_ref().map_or(String::new(), |o| {
+        format!(" --only {}", quote(&o.join(",")))
+    });
+    let cache = match &options.cache {
+        Some(c) => format!(" --cache {}", path_arg(&absolute(c)?)),
+        None => String::new(),
+    };
     let shards = format!(
         "#!/bin/bash\n\
          # Shard K of {n} of {study}, one array task each (written by `spurlab slurm`).\n\
@@ -137,7 +159,7 @@ pub fn write_job(study_path: &Path, options: &SlurmOptions) -> Result<Job> {
          {common}\
          #SBATCH --output={log}\n\
          set -euo pipefail\n\
-         exec {exe} run {study}{seed} --shard \"$SLURM_ARRAY_TASK_ID/{n}\" \\\n    \
+         exec {exe} run {study}{seed}{only}{cache} --shard \"$SLURM_ARRAY_TASK_ID/{n}\" \\\n    \
          --threads \"${{SLURM_CPUS_PER_TASK:-{cpus}}}\" --out {part}\"$SLURM_ARRAY_TASK_ID\"\n",
         study = path_arg(&study_path),
         job = quote(&format!("spurlab-{}", study.name)),
@@ -154,7 +176,7 @@ pub fn write_job(study_path: &Path, options: &SlurmOptions) -> Result<Job> {
          {common}\
          #SBATCH --output={log}\n\
          set -euo pipefail\n\
-         exec {exe} merge \\\n    {parts} \\\n    --out {out} --threads \"${{SLURM_CPUS_PER_TASK:-{cpus}}}\"\n",
+         exec {exe} merge \\\n    {parts} \\\n    --out {out}{cache} --threads \"${{SLURM_CPUS_PER_TASK:-{cpus}}}\"\n",
         study = path_arg(&study_path),
         out = path_arg(&out),
         job = quote(&format!("spurlab-{}-merge", study.name)),
@@ -261,6 +283,8 @@ mod tests {
             cpus_per_task: Some(2),
             out: Some(out.clone()),
             seed: Some(7),
+            only: Some(vec!["A".into(), "D".into()]),
+            cache: Some(dir.join("cache")),
         };
         let study = Path::new(concat!(
             env!("CARGO_MANIFEST_DIR"),
@@ -269,12 +293,16 @@ mod tests {
         let job = write_job(study, &options).unwrap();
         assert_eq!(job.dir, dir.join("my archive.slurm"));
         let shards = std::fs::read_to_string(&job.shards_script).unwrap();
+        let shard_line = format!(
+            "--seed 7 --only A,D --cache {} --shard \"$SLURM_ARRAY_TASK_ID/3\"",
+            dir.join("cache").display()
+        );
         for line in [
             "#SBATCH --array=0-2",
             "#SBATCH --partition=debug",
             "#SBATCH --time=0:10:00",
             "#SBATCH --cpus-per-task=2",
-            "--seed 7 --shard \"$SLURM_ARRAY_TASK_ID/3\"",
+            &shard_line,
             "shard-%a.txt",
         ] {
             assert!(shards.contains(line), "{line} in\n{shards}");
@@ -284,6 +312,7 @@ mod tests {
             assert!(merge.contains(&format!("parts/shard-{k}")), "{merge}");
         }
         assert!(!merge.contains("--array"));
+        assert!(merge.contains(&format!("--cache {}", dir.join("cache").display())));
         assert!(
             merge.contains(&format!("--out '{}'", out.display())),
             "{merge}"
@@ -298,6 +327,15 @@ mod tests {
             let status = Command::new("bash").arg("-n").arg(script).status().unwrap();
             assert!(status.success(), "{}", script.display());
         }
+        // A case the study does not have is named before anything is written.
+        let wrong = SlurmOptions {
+            only: Some(vec!["Z".into()]),
+            out: Some(dir.join("other")),
+            ..options
+        };
+        let err = write_job(study, &wrong).unwrap_err().to_string();
+        assert!(err.contains("--only") && err.contains("`Z`"), "{err}");
+        assert!(!dir.join("other.slurm").exists());
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
