@@ -512,24 +512,42 @@ pub(super) fn worst_stable_comparison(doc: &Doc, mut s: Section) -> Section {
                 evals,
             ]);
         }
+        let evaluations = |case: &str| Some(doc.result(case)?.optimization.as_ref()?.evaluations);
         let answer = match (e_worst, w_worst, e_mean, w_mean) {
             (Some(ew), Some(ww), Some(em), Some(wm)) => {
-                let changes = ww < ew * (1.0 - 1e-3);
-                format!(
-                    " {}: on case {w}'s design the worst stable response averages {} against \
-                     {} on case {e}'s ({} %), while its perturbed-start response averages {} \
-                     against {}.",
-                    if changes {
-                        "Optimizing the worst stable response changes the optimum"
-                    } else {
-                        "Optimizing the worst stable response does not find a better design"
-                    },
+                let on_designs = format!(
+                    "on case {w}'s design the worst stable response averages {} against {} on \
+                     case {e}'s ({} %), while its perturbed-start response averages {} against \
+                     {}.",
                     sig(ww, 3),
                     sig(ew, 3),
                     sig(100.0 * (ww / ew - 1.0), 2),
                     sig(wm, 3),
                     sig(em, 3)
-                )
+                );
+                let spread = format!(
+                    " On case {e}'s optimum the worst stable response is {}× the perturbed-start \
+                     one: the chance of the transient hides that much.",
+                    sig(ew / em, 2)
+                );
+                if ww < ew * (1.0 - 1e-3) {
+                    format!(
+                        " Optimizing the worst stable response changes the optimum: {on_designs}{spread}"
+                    )
+                } else {
+                    match (evaluations(w), evaluations(e)) {
+                        (Some(nw), Some(ne)) if nw < ne => format!(
+                            " With {nw} distinct evaluations against case {e}'s {ne}, the search \
+                             for case {w} did not reach case {e}'s design on its own objective: \
+                             {on_designs} This budget does not settle whether the optimum moves; \
+                             case {e}'s design is the better one on both objectives.{spread}"
+                        ),
+                        _ => format!(
+                            " Optimizing the worst stable response does not find a better design: \
+                             {on_designs}{spread}"
+                        ),
+                    }
+                }
             }
             _ => String::new(),
         };
