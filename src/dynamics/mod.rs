@@ -43,6 +43,7 @@
 
 pub mod continuation;
 mod dopri5;
+mod illinois;
 pub mod model;
 mod ode;
 mod radau5;

@@ -101,33 +101,19 @@ const GAUSS5: [(f64, f64); 5] = [
 ];
 
 /// Root of g in [a, b] where g(a)·g(b) < 0 by the Illinois variant of regula falsi.
-fn illinois<G: Fn(f64) -> f64>(g: G, mut a: f64, mut fa: f64, mut b: f64, mut fb: f64) -> f64 {
-    let mut side = 0i8;
+fn illinois<G: Fn(f64) -> f64>(g: G, a: f64, fa: f64, b: f64, fb: f64) -> f64 {
+    let mut bracket = super::illinois::Illinois::new(a, fa, b, fb);
     let mut c = a;
     for _ in 0..60 {
-        c = (fa * b - fb * a) / (fa - fb);
-        if (b - a).abs() <= 1e-14 * (1.0 + c.abs()) {
+        c = bracket.next();
+        if (bracket.b - bracket.a).abs() <= 1e-14 * (1.0 + c.abs()) {
             break;
         }
         let fc = g(c);
         if fc == 0.0 {
             break;
         }
-        if fc * fb > 0.0 {
-            b = c;
-            fb = fc;
-            if side == -1 {
-                fa *= 0.5;
-            }
-            side = -1;
-        } else {
-            a = c;
-            fa = fc;
-            if side == 1 {
-                fb *= 0.5;
-            }
-            side = 1;
-        }
+        bracket.update(c, fc);
         if fc.abs() <= 1e-15 {
             break;
         }

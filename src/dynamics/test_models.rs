@@ -12,6 +12,8 @@
 //! * [`linear_limit_mesh`]: a gear mesh that is the forced linear oscillator.
 //! * [`Duffing`]: x'' + 2ζx' + x + γx³ = F cos Ωτ as a [`ForcedSystem`] for the continuation,
 //!   with its first-order harmonic balance.
+//! * [`rk4_step`]: one classical Runge–Kutta step, the fixed-step integrator the adaptive ones
+//!   are checked against.
 
 use super::continuation::{ForcedSystem, FrfSettings};
 use super::model::{GearMesh, Harmonic, MeshParameters};
@@ -290,4 +292,19 @@ impl Duffing {
     pub fn backbone(&self, a: f64) -> f64 {
         (1.0 + 0.75 * self.gamma * a * a).sqrt()
     }
+}
+
+/// One step of the classical Runge–Kutta method for y' = f(t, y) from (t, y) over h.
+pub fn rk4_step(f: impl Fn(f64, State) -> State, t: f64, y: State, h: f64) -> State {
+    let k1 = f(t, y);
+    let k2 = f(
+        t + 0.5 * h,
+        [y[0] + 0.5 * h * k1[0], y[1] + 0.5 * h * k1[1]],
+    );
+    let k3 = f(
+        t + 0.5 * h,
+        [y[0] + 0.5 * h * k2[0], y[1] + 0.5 * h * k2[1]],
+    );
+    let k4 = f(t + h, [y[0] + h * k3[0], y[1] + h * k3[1]]);
+    std::array::from_fn(|j| y[j] + h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]))
 }

@@ -163,19 +163,7 @@ fn rk4_period_ends(
     let mut min_x = f64::INFINITY;
     for i in 0..periods * steps_per_period {
         let t = i as f64 * h;
-        let k1 = f(t, y);
-        let k2 = f(
-            t + 0.5 * h,
-            [y[0] + 0.5 * h * k1[0], y[1] + 0.5 * h * k1[1]],
-        );
-        let k3 = f(
-            t + 0.5 * h,
-            [y[0] + 0.5 * h * k2[0], y[1] + 0.5 * h * k2[1]],
-        );
-        let k4 = f(t + h, [y[0] + h * k3[0], y[1] + h * k3[1]]);
-        for j in 0..2 {
-            y[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-        }
+        y = rk4_step(f, t, y, h);
         min_x = min_x.min(y[0]);
         if (i + 1) % steps_per_period == 0 {
             out.push(y);

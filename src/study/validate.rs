@@ -498,16 +498,21 @@ fn ste(
     })
 }
 
-fn sweep_settings(
-    settings: crate::dynamics::SweepSettings,
-    field: &str,
-) -> Result<crate::dynamics::SweepSettings> {
-    settings.validate().map_err(|e| match e {
+/// A settings error of the dynamics, under the study field `field`.
+fn dynamics_error(e: crate::dynamics::DynamicsError, field: &str) -> StudyError {
+    match e {
         crate::dynamics::DynamicsError::InvalidSettings { field: f, reason } => {
             StudyError::invalid(format!("{field}.{f}"), reason)
         }
         other => StudyError::invalid(field, other.to_string()),
-    })?;
+    }
+}
+
+fn sweep_settings(
+    settings: crate::dynamics::SweepSettings,
+    field: &str,
+) -> Result<crate::dynamics::SweepSettings> {
+    settings.validate().map_err(|e| dynamics_error(e, field))?;
     Ok(settings)
 }
 
@@ -515,12 +520,7 @@ fn frf_settings(
     settings: crate::dynamics::continuation::FrfSettings,
     field: &str,
 ) -> Result<crate::dynamics::continuation::FrfSettings> {
-    settings.validate().map_err(|e| match e {
-        crate::dynamics::DynamicsError::InvalidSettings { field: f, reason } => {
-            StudyError::invalid(format!("{field}.{f}"), reason)
-        }
-        other => StudyError::invalid(field, other.to_string()),
-    })?;
+    settings.validate().map_err(|e| dynamics_error(e, field))?;
     Ok(settings)
 }
 

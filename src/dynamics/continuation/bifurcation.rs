@@ -66,15 +66,14 @@ fn locate<S: ForcedSystem>(
     (psi0, psi1): (f64, f64),
     s: &FrfSettings,
 ) -> (f64, Orbit) {
-    let (mut a, mut fa, mut b, mut fb) = (0.0, psi0, ds, psi1);
+    let mut bracket = crate::dynamics::illinois::Illinois::new(0.0, psi0, ds, psi1);
     let mut best = if psi0.abs() < psi1.abs() {
         (0.0, from.orbit.clone())
     } else {
         (ds, to.orbit.clone())
     };
-    let mut side = 0i8;
     for _ in 0..30 {
-        let c = (fa * b - fb * a) / (fa - fb);
+        let c = bracket.next();
         let Ok((orbit, _)) = correct(system, from.orbit.period, from.u(), t, c, s) else {
             break;
         };
@@ -82,24 +81,10 @@ fn locate<S: ForcedSystem>(
             break;
         };
         best = (c, orbit);
-        if fc.abs() < 1e-9 || (b - a).abs() < 1e-6 {
+        if fc.abs() < 1e-9 || (bracket.b - bracket.a).abs() < 1e-6 {
             break;
         }
-        if fc * fb > 0.0 {
-            b = c;
-            fb = fc;
-            if side == -1 {
-                fa *= 0.5;
-            }
-            side = -1;
-        } else {
-            a = c;
-            fa = fc;
-            if side == 1 {
-                fb *= 0.5;
-            }
-            side = 1;
-        }
+        bracket.update(c, fc);
     }
     best
 }

@@ -4,7 +4,9 @@
 //! identity, failures reported per branch, and determinism over thread counts.
 
 use super::*;
-use crate::dynamics::test_models::{Duffing, DuffingAt, linear_limit_mesh, representative_mesh};
+use crate::dynamics::test_models::{
+    Duffing, DuffingAt, linear_limit_mesh, representative_mesh, rk4_step,
+};
 use crate::dynamics::{OdeModel, State};
 
 /// Pⁿ by the classical Runge–Kutta method with `steps` fixed steps per period: smooth in x₀
@@ -16,19 +18,7 @@ fn rk4_map<M: OdeModel>(m: &M, omega: f64, n: u32, y0: State, steps: usize) -> S
     for _ in 0..n {
         for i in 0..steps {
             let t = i as f64 * h;
-            let k1 = f(t, y);
-            let k2 = f(
-                t + 0.5 * h,
-                [y[0] + 0.5 * h * k1[0], y[1] + 0.5 * h * k1[1]],
-            );
-            let k3 = f(
-                t + 0.5 * h,
-                [y[0] + 0.5 * h * k2[0], y[1] + 0.5 * h * k2[1]],
-            );
-            let k4 = f(t + h, [y[0] + h * k3[0], y[1] + h * k3[1]]);
-            for j in 0..2 {
-                y[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-            }
+            y = rk4_step(f, t, y, h);
         }
     }
     y
