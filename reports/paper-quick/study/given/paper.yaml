@@ -214,7 +214,7 @@ cases:
     monte_carlo: true
   G:
     title: "Robust static optimization over three loads: the P90 under manufacturing errors"
-    optimize: {objective: ste_h7_loads_p90, optimizer: ga, compare: [cmaes]}   # CMA-ES: the lower median of CMA-ES and DE on D's objective in the benchmark (BENCHMARKS.md)
+    optimize: {objective: ste_h7_loads_p90, optimizer: ga, compare: [cmaes]}   # CMA-ES or DE: on D's objective the benchmark finds them equal (rank-sum p = 0.93, BENCHMARKS.md)
     loads: [nominal, p66, p33]
     monte_carlo: true                   # the independent check: fresh draws, as many as case F's
   D_paper:
