@@ -10,7 +10,8 @@
 //! - `submit.sh`: submits the array, then the merge with `--dependency=afterok:<array>` and
 //!   `--kill-on-invalid-dep=yes` (a failed shard cancels the merge instead of leaving it
 //!   pending forever);
-//! - `logs/`: `shard-K.txt` and `merge.txt`, the jobs' output.
+//! - `logs/`: `shard-K.txt` and `merge.txt`, the jobs' output, with a progress line per stage
+//!   (`SPURLAB_PROGRESS=log`: a job's output is no terminal, where spurlab would be quiet).
 //!
 //! Every path in the scripts is absolute, the spurlab binary included (this one), because the
 //! jobs run on other nodes: the study, the binary and the output must be on a file system that
@@ -159,6 +160,7 @@ pub fn write_job(study_path: &Path, options: &SlurmOptions) -> Result<Job> {
          {common}\
          #SBATCH --output={log}\n\
          set -euo pipefail\n\
+         export SPURLAB_PROGRESS=log\n\
          exec {exe} run {study}{seed}{only}{cache} --shard \"$SLURM_ARRAY_TASK_ID/{n}\" \\\n    \
          --threads \"${{SLURM_CPUS_PER_TASK:-{cpus}}}\" --out {part}\"$SLURM_ARRAY_TASK_ID\"\n",
         study = path_arg(&study_path),
@@ -176,6 +178,7 @@ pub fn write_job(study_path: &Path, options: &SlurmOptions) -> Result<Job> {
          {common}\
          #SBATCH --output={log}\n\
          set -euo pipefail\n\
+         export SPURLAB_PROGRESS=log\n\
          exec {exe} merge \\\n    {parts} \\\n    --out {out}{cache} --threads \"${{SLURM_CPUS_PER_TASK:-{cpus}}}\"\n",
         study = path_arg(&study_path),
         out = path_arg(&out),

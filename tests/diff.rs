@@ -326,8 +326,18 @@ fn bad_archives_exit_2_naming_the_file() {
     std::fs::create_dir_all(unreadable.join("results.json")).unwrap();
     check(&["diff", s(&good), s(&unreadable)], &["results.json"]);
     // An archive from before archived studies cannot be reproduced, and says why.
+    let old = dir.join("old");
+    copy_tree(&good, &old);
+    std::fs::remove_dir_all(old.join("study")).unwrap();
+    let mut manifest = read_json(&old.join("manifest.json"));
+    manifest.as_object_mut().unwrap().remove("study_archived");
+    std::fs::write(
+        old.join("manifest.json"),
+        serde_json::to_string_pretty(&manifest).unwrap(),
+    )
+    .unwrap();
     check(
-        &["reproduce", s(&repo("reports/paper"))],
-        &["manifest.json", "holds no study"],
+        &["reproduce", s(&old)],
+        &[s(&old.join("manifest.json")), "holds no study"],
     );
 }

@@ -1,10 +1,11 @@
 //! Progress of long stages, and their wall times.
 //!
 //! A [`Progress`] sink shows one [`Stage`] at a time: on a terminal an indicatif bar with the
-//! stage name, count and ETA; otherwise (a log file, CI) a plain line such as
-//! `[sweep A] 40/200 (20%) 3.1 s, ETA 12 s` at most every [`LOG_INTERVAL`], plus a final line;
-//! in tests nothing. Whatever the mode, each finished stage's wall time is recorded for the
-//! manifest ([`Progress::timings`]).
+//! stage name, count and ETA; otherwise nothing, so that scripts and CI stay quiet. A log that
+//! wants progress (a Slurm job's output) asks for plain lines with `SPURLAB_PROGRESS=log`:
+//! `[sweep A] 40/200 (20%) 3.1 s, ETA 12 s` at most every [`LOG_INTERVAL`], plus a final line.
+//! Warnings are shown in every mode. Whatever the mode, each finished stage's wall time is
+//! recorded for the manifest ([`Progress::timings`]).
 //!
 //! A [`Stage`] is `Sync`: rayon workers call [`Stage::inc`] on a shared reference (an atomic
 //! counter; the bar and the log line are rate-limited internally).
@@ -26,20 +27,20 @@ pub enum ProgressMode {
     Bar,
     /// Plain lines on stderr.
     Log,
-    /// Nothing (timings are still recorded).
+    /// No progress (warnings and timings are still kept).
     Silent,
 }
 
 impl ProgressMode {
-    /// `SPURLAB_PROGRESS=bar|log|off` if set, else a bar when stderr is a terminal and plain
-    /// lines when it is not.
+    /// `SPURLAB_PROGRESS=bar|log|off` if set, else a bar when stderr is a terminal and nothing
+    /// when it is not.
     pub fn detect() -> Self {
         match std::env::var("SPURLAB_PROGRESS").as_deref() {
             Ok("bar") => ProgressMode::Bar,
             Ok("log") => ProgressMode::Log,
             Ok("off") => ProgressMode::Silent,
             _ if std::io::stderr().is_terminal() => ProgressMode::Bar,
-            _ => ProgressMode::Log,
+            _ => ProgressMode::Silent,
         }
     }
 }
@@ -126,12 +127,12 @@ impl Progress {
         }
     }
 
-    /// Prints a message line (above the bar on a terminal; nothing when silent).
+    /// Prints a message line in every mode: into the log, else on stderr (above the bar on a
+    /// terminal). Warnings go here, so that a quiet run still says them.
     pub fn message(&self, text: &str) {
         match self.mode {
-            ProgressMode::Bar => eprintln!("{text}"),
             ProgressMode::Log => self.write_line(text),
-            ProgressMode::Silent => {}
+            ProgressMode::Bar | ProgressMode::Silent => eprintln!("{text}"),
         }
     }
 
