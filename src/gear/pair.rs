@@ -56,7 +56,8 @@ pub enum PairError {
     #[error("module and pressure angle of the two gears must be equal (a rack generates both)")]
     Mismatch,
     #[error(
-        "the center distance {a_mm:.4} mm is below the zero-backlash distance {a0_mm:.4} mm: the teeth would interfere"
+        "the center distance {a_mm:.4} mm is {:.3} µm below the zero-backlash distance {a0_mm:.4} mm of the profile shifts: the teeth would interfere",
+        (.a0_mm - .a_mm) * 1e3
     )]
     CenterDistanceTooSmall { a_mm: f64, a0_mm: f64 },
     #[error("the center distance {a_mm:.4} mm is not above the sum of the base radii")]

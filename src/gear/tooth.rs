@@ -73,9 +73,13 @@ pub enum ToothError {
     )]
     CutterTipTooLarge { rho_mm: f64, flat_mm: f64 },
     #[error(
-        "the tooth is undercut: the cutter's fillet starts below the base-circle interference point (r sin α + v_T / sin α = {margin_mm:.3} mm < 0); raise the profile shift or lower the cutter addendum"
+        "the tooth is undercut: the cutter's fillet starts below the base-circle interference point (r sin α + v_T / sin α = {margin_mm:.3} mm < 0); raise the profile shift and the root circle with it by at least {needed_mm:.3} mm ({needed_modules:.3} m), or lower the cutter addendum by as much"
     )]
-    Undercut { margin_mm: f64 },
+    Undercut {
+        margin_mm: f64,
+        needed_mm: f64,
+        needed_modules: f64,
+    },
     #[error(
         "the tooth is too pointed: tip thickness {tip_mm:.3} mm is below {min_mm:.3} mm (0.2 m)"
     )]
@@ -164,8 +168,12 @@ impl Gear {
         let v_t = v_c - rho * alpha.sin();
         let margin = r * alpha.sin() + v_t / alpha.sin();
         if margin < 0.0 {
+            // The cutter tip line rises one for one with the shift, the margin by 1/sin α.
+            let needed = -margin * alpha.sin();
             return Err(ToothError::Undercut {
                 margin_mm: margin * 1e3,
+                needed_mm: needed * 1e3,
+                needed_modules: needed / m,
             });
         }
         let tif_radius = (rb * rb + margin * margin).sqrt();
@@ -467,7 +475,29 @@ mod tests {
             bore_radius: 5e-3,
             ..paper_pinion()
         };
-        assert!(matches!(Gear::new(data), Err(ToothError::Undercut { .. })));
+        let Err(ToothError::Undercut { needed_modules, .. }) = Gear::new(data) else {
+            panic!("not undercut");
+        };
+        // The textbook limit x_min = h_aP0* − ρ_aP0* (1 − sin α) − z sin²α / 2 (Niemann–Winter
+        // vol. II, DIN 3960) for the cutter addendum 1.25 m and tip radius 0.38 m.
+        let sin = 20f64.to_radians().sin();
+        let x_min = 1.25 - 0.38 * (1.0 - sin) - 12.0 * sin * sin / 2.0;
+        assert!(
+            (needed_modules - x_min).abs() < 1e-12,
+            "{needed_modules} {x_min}"
+        );
+        // Shifted by that much, with the root circle raised alike, the tooth is just not undercut.
+        let shifted = |x: f64| GearData {
+            profile_shift: x * 3e-3,
+            root_radius: (6.0 - 1.25 + x) * 3e-3,
+            tip_radius: (7.0 + x) * 3e-3,
+            ..data
+        };
+        assert!(Gear::new(shifted(x_min + 1e-6)).is_ok());
+        assert!(matches!(
+            Gear::new(shifted(x_min - 1e-6)),
+            Err(ToothError::Undercut { .. })
+        ));
     }
 
     #[test]

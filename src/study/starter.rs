@@ -7,7 +7,8 @@
 //!   the center distance, split equally;
 //! * ISO 53 profile A teeth: addendum (1 + x − k) m with the tip shortening
 //!   k = max(0, x1 + x2 − (a − a_d)/m) that keeps the clearance, dedendum (1.25 − x) m, cutter
-//!   tip radius 0.38 m;
+//!   tip radius 0.38 m, or the largest round in hundredths of m that the cutter tooth holds where
+//!   a pressure angle above about 23° leaves its tip narrower ([`cutter_tip_radius`]);
 //! * a bore that leaves a rim of 3 m under the roots (at least a quarter of the root diameter);
 //! * the normal backlash j_bn,min = 2/3 (0.06 + 0.0005 a + 0.03 m) mm recommended for industrial
 //!   drives (AGMA 2002 / ISO/TR 10064-2 style tables), unless the center distance opens more;
@@ -34,6 +35,19 @@ pub struct StarterPair {
     pub center_distance_mm: Option<f64>,
     pub face_width_mm: f64,
     pub torque_nm: f64,
+}
+
+/// ISO 53 profile A's cutter tip radius, in modules.
+const ISO_53_TIP_RADIUS: f64 = 0.38;
+
+/// The cutter tip radius (modules) for a rack of addendum 1.25 m at pressure angle `alpha`:
+/// ISO 53's 0.38, or, where the tip is too narrow for it, the full round rounded down to 0.01.
+/// The round of radius ρ, tangent to the tip line and the flank (corner angle 90° + α), takes
+/// ρ (1 − sin α)/cos α of the half tip width π/4 − 1.25 tan α.
+fn cutter_tip_radius(alpha: f64) -> f64 {
+    let half_flat = std::f64::consts::FRAC_PI_4 - 1.25 * alpha.tan();
+    let full = half_flat * alpha.cos() / (1.0 - alpha.sin());
+    ISO_53_TIP_RADIUS.min((full * 100.0).floor() / 100.0)
 }
 
 /// Two significant digits, for rounded suggestions.
@@ -69,11 +83,19 @@ pub fn starter_study(s: &StarterPair) -> Result<String, StudyError> {
     let alpha = s.pressure_angle_deg.to_radians();
     let zsum = (z1 + z2) as f64;
     let a_d = m * zsum / 2.0;
+    // The study is written to 0.1 µm; shifts and center distance are rounded so that the
+    // written pair is never tighter than zero backlash.
+    let written = |v: f64, round: fn(f64) -> f64| round(v * 1e4) / 1e4;
+    let written_shift = |x: f64, round: fn(f64) -> f64| written(x * m, round) / m;
     let (shift, a, shift_rule) = match (s.shift, s.center_distance_mm) {
         (Some(x), Some(a)) => (x, a, "as given"),
         (Some(x), None) => {
+            let x = x.map(|x| written_shift(x, f64::round));
             let inv_w = inv(alpha) + 2.0 * (x[0] + x[1]) * alpha.tan() / zsum;
-            let a = a_d * alpha.cos() / inv_inverse(inv_w.max(0.0)).cos();
+            let a = written(
+                a_d * alpha.cos() / inv_inverse(inv_w.max(0.0)).cos(),
+                f64::ceil,
+            );
             (
                 x,
                 a,
@@ -81,6 +103,7 @@ pub fn starter_study(s: &StarterPair) -> Result<String, StudyError> {
             )
         }
         (None, Some(a)) => {
+            let a = written(a, f64::ceil);
             let cos_w = a_d * alpha.cos() / a;
             if !(cos_w > 0.0 && cos_w < 1.0) {
                 return bad(
@@ -90,7 +113,7 @@ pub fn starter_study(s: &StarterPair) -> Result<String, StudyError> {
             }
             let sum = zsum * (inv(cos_w.acos()) - inv(alpha)) / (2.0 * alpha.tan());
             (
-                [sum / 2.0; 2],
+                [written_shift(sum / 2.0, f64::floor); 2],
                 a,
                 "the sum that meshes without backlash at the center distance, split equally",
             )
@@ -118,6 +141,16 @@ pub fn starter_study(s: &StarterPair) -> Result<String, StudyError> {
         }
     };
     let drafts = [gear(0), gear(1)];
+    let rho_modules = cutter_tip_radius(alpha);
+    if rho_modules <= 0.0 {
+        return bad(
+            "--pressure-angle",
+            format!(
+                "at {}° the 1.25 m deep tooth of the generating rack is pointed, no tip round fits",
+                s.pressure_angle_deg
+            ),
+        );
+    }
     let data = |d: &GearDraft, allowance_um: f64| GearData {
         teeth: d.teeth,
         module: m * 1e-3,
@@ -125,7 +158,7 @@ pub fn starter_study(s: &StarterPair) -> Result<String, StudyError> {
         profile_shift: d.x * m * 1e-3,
         thickness_allowance: allowance_um * 1e-6,
         face_width: s.face_width_mm * 1e-3,
-        hob_tip_radius: 0.38 * m * 1e-3,
+        hob_tip_radius: rho_modules * m * 1e-3,
         tip_radius: d.tip_diameter * 0.5e-3,
         root_radius: d.root_diameter * 0.5e-3,
         bore_radius: d.bore_diameter * 0.5e-3,
@@ -201,8 +234,16 @@ pub fn starter_study(s: &StarterPair) -> Result<String, StudyError> {
                 "the gears load the smaller of the two".into(),
             ),
             (
-                format!("    hob_tip_radius_mm: {:.4}", 0.38 * m),
-                "0.38 m, ISO 53 profile A".into(),
+                format!("    hob_tip_radius_mm: {:.4}", rho_modules * m),
+                if rho_modules < ISO_53_TIP_RADIUS {
+                    format!(
+                        "{rho_modules:.2} m, the largest round the 1.25 m deep cutter tooth \
+                         holds at {}° (ISO 53 profile A's 0.38 m does not fit)",
+                        s.pressure_angle_deg
+                    )
+                } else {
+                    "0.38 m, ISO 53 profile A".into()
+                },
             ),
             (
                 format!("    outer_diameter_mm: {:.4}", d.tip_diameter),
@@ -414,6 +455,47 @@ mod tests {
             study.pair.operating_pressure_angle,
         );
         assert!((aw1 - aw2).abs() < 1e-9);
+    }
+
+    #[test]
+    fn any_center_distance_or_shift_above_zero_backlash_gives_a_pair_that_checks() {
+        // Written to 0.1 µm, the pair must not come out tighter than zero backlash.
+        for (teeth, module_mm) in [([40, 41], 5.0), ([23, 57], 3.0), ([19, 31], 2.5)] {
+            let a_d = module_mm * (teeth[0] + teeth[1]) as f64 / 2.0;
+            for extra in [0.37, 1.0, 2.5, 2.123_456] {
+                let pair = StarterPair {
+                    teeth,
+                    module_mm,
+                    center_distance_mm: Some(a_d + extra),
+                    ..standard()
+                };
+                starter_study(&pair).unwrap_or_else(|e| panic!("{teeth:?} +{extra}: {e}"));
+            }
+            for x in [0.123_456_7, 0.3, 0.271_828] {
+                let pair = StarterPair {
+                    teeth,
+                    module_mm,
+                    shift: Some([x, x / 3.0]),
+                    ..standard()
+                };
+                starter_study(&pair).unwrap_or_else(|e| panic!("{teeth:?} x {x}: {e}"));
+            }
+        }
+    }
+
+    #[test]
+    fn a_pressure_angle_of_25_degrees_gets_a_cutter_round_that_fits() {
+        let steep = StarterPair {
+            teeth: [17, 60],
+            module_mm: 3.0,
+            pressure_angle_deg: 25.0,
+            shift: Some([0.3, -0.1]),
+            ..standard()
+        };
+        let text = starter_study(&steep).unwrap();
+        // The full round is (π/4 − 1.25 tan 25°) cos 25° / (1 − sin 25°) = 0.3178 m.
+        assert!(text.contains("hob_tip_radius_mm: 0.9300"), "{text}");
+        assert!((cutter_tip_radius(20f64.to_radians()) - 0.38).abs() < 1e-15);
     }
 
     #[test]

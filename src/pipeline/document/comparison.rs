@@ -350,10 +350,13 @@ pub(super) fn summary(doc: &Doc) -> Vec<String> {
         .map(|l| format!("{} N m", sig(l.torque, 4)))
         .collect();
     out.push(format!(
-        "spurlab computed {} cases of the spur gear pair {}/{} at {}: loaded tooth contact on the \
+        "spurlab computed {} of the spur gear pair {}/{} at {}: loaded tooth contact on the \
          compliance of {}, the static transmission error, the dynamic transmission error of a \
          lumped model over {}–{} rpm{}{}.",
-        doc.run.cases.len(),
+        match doc.run.cases.len() {
+            1 => "1 case".to_string(),
+            n => format!("{n} cases"),
+        },
         doc.results.geometry.pinion.teeth,
         doc.results.geometry.gear.teeth,
         and_list(&loads),
