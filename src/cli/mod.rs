@@ -13,6 +13,7 @@ use crate::study::{self, CaseProfile, ObjectiveKind, Optimizer, Study};
 pub fn check(path: &Path) -> Result<(String, Vec<study::Warning>)> {
     let study = study::load(path)?;
     crate::pipeline::check_contact(&study, None)?;
+    crate::pipeline::check_meshes(&study)?;
     Ok((describe(&study), study.warnings.clone()))
 }
 
@@ -354,6 +355,7 @@ fn analysis_inputs(
         }
     };
     crate::pipeline::check_contact(&study, Some(std::slice::from_ref(&o.case)))?;
+    crate::pipeline::check_meshes(&study)?;
     Ok((study, relief, load))
 }
 

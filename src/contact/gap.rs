@@ -271,25 +271,63 @@ fn sense(normal: [f64; 2], tangent: [f64; 2]) -> f64 {
     (normal[0] * tangent[1] - normal[1] * tangent[0]).signum()
 }
 
+/// Where on a flank the nearest point to a given point lies.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Nearest {
+    /// On the involute between form point and tip: (roll, point).
+    Inside(f64, [f64; 2]),
+    /// Beyond the tip: the tip corner is nearer than any point of the involute.
+    BeyondTip,
+    /// Below the true involute form point: on the fillet.
+    BelowForm,
+}
+
 /// Newton for the nearest point of a flank `f` (of base radius `rb`, roll in, point and unit
-/// tangent out) to `p`, from the roll `start`: (roll, point).
+/// tangent out) to `p`, from the roll `start`, classified against the involute's `rolls`
+/// (form point, tip). The step neglects the curvature, so it converges for points near the
+/// flank (all that can touch it) and can wander for a point far out on the concave side: then
+/// the nearer end of the involute says on which side the nearest point lies.
 fn nearest_on_flank(
     f: impl Fn(f64) -> ([f64; 2], [f64; 2]),
     rb: f64,
     p: [f64; 2],
     start: f64,
-) -> (f64, [f64; 2]) {
+    rolls: (f64, f64),
+) -> Nearest {
     let mut roll = start;
+    let mut converged = false;
     for _ in 0..30 {
         let (q, t) = f(roll);
         // d|p − q|/ds = −(p − q)·t, arc length s = r_b ε dε.
         let step = dot(sub(p, q), t) / (rb * roll.max(1e-3));
         roll += step;
         if step.abs() < 1e-15 {
+            converged = true;
             break;
         }
     }
-    (roll, f(roll).0)
+    let distance = |e: f64| {
+        let d = sub(p, f(e).0);
+        d[0].hypot(d[1])
+    };
+    let (form, tip) = rolls;
+    // A last step of 1e-12 rad is 1e-14 m of arc: converged for any purpose here.
+    let last = dot(sub(p, f(roll).0), f(roll).1) / (rb * roll.max(1e-3));
+    converged |= last.abs() < 1e-12;
+    if !converged {
+        return if distance(tip) <= distance(form) {
+            Nearest::BeyondTip
+        } else {
+            Nearest::BelowForm
+        };
+    }
+    if roll > tip {
+        Nearest::BeyondTip
+    } else if roll < form {
+        Nearest::BelowForm
+    } else {
+        Nearest::Inside(roll, f(roll).0)
+    }
 }
 
 impl Placed<'_, '_> {
@@ -311,20 +349,24 @@ impl Placed<'_, '_> {
         )
     }
 
-    /// Nearest point of the gear's involute to `p`: (roll, point).
-    fn gear_foot(&self, p: [f64; 2]) -> (f64, [f64; 2]) {
-        let g = &self.geometry.pair().gears[1];
+    /// Nearest point of the gear's involute to `p`.
+    fn gear_foot(&self, p: [f64; 2]) -> Nearest {
+        let pair = self.geometry.pair();
+        let g = &pair.gears[1];
         let (radius, _) = self.geometry.gear_polar(p);
         let start = g.roll_angle_at(radius.max(g.base_radius));
-        nearest_on_flank(|e| self.gear_flank(e), g.base_radius, p, start)
+        let rolls = (pair.tif_roll(1), pair.tip_roll(1));
+        nearest_on_flank(|e| self.gear_flank(e), g.base_radius, p, start, rolls)
     }
 
-    /// Nearest point of the pinion's involute to `p`: (roll, point).
-    fn pinion_foot(&self, p: [f64; 2]) -> (f64, [f64; 2]) {
-        let g = &self.geometry.pair().gears[0];
+    /// Nearest point of the pinion's involute to `p`.
+    fn pinion_foot(&self, p: [f64; 2]) -> Nearest {
+        let pair = self.geometry.pair();
+        let g = &pair.gears[0];
         let (radius, _) = self.geometry.pinion_polar(p);
         let start = g.roll_angle_at(radius.max(g.base_radius));
-        nearest_on_flank(|e| self.pinion_flank(e), g.base_radius, p, start)
+        let rolls = (pair.tif_roll(0), pair.tip_roll(0));
+        nearest_on_flank(|e| self.pinion_flank(e), g.base_radius, p, start, rolls)
     }
 
     /// Nearest point of gear `i`'s fillet (of the placed tooth) to `p`.
@@ -366,22 +408,23 @@ impl Placed<'_, '_> {
         let toward_pinion = [-toward_gear[0], -toward_gear[1]];
         let (point, t1) = self.pinion_flank(roll);
         let n1 = normal_toward(t1, toward_gear);
-        let (foot_roll, foot) = self.gear_foot(point);
-        if foot_roll > p.tip_roll(1) {
+        let nearest = self.gear_foot(point);
+        if nearest == Nearest::BeyondTip {
             return None;
         }
-        let (gap, u, t2, foot, gear_roll, gear_factor, foot_shift) = if foot_roll >= p.tif_roll(1) {
-            let (_, t2) = self.gear_flank(foot_roll);
-            let n2 = normal_toward(t2, toward_pinion);
-            let shift = -dot(n1, t2) / (rb[1] * foot_roll);
-            let gap = dot(sub(point, foot), n2);
-            (gap, n2, t2, Foot::Flank, foot_roll, 1.0, shift)
-        } else {
-            let d = sub(point, self.fillet_foot(1, point));
-            let u = unit(d);
-            let gap = d[0].hypot(d[1]);
-            (gap, u, [-u[1], u[0]], Foot::Fillet, p.tif_roll(1), 0.0, 0.0)
-        };
+        let (gap, u, t2, foot, gear_roll, gear_factor, foot_shift) =
+            if let Nearest::Inside(foot_roll, foot) = nearest {
+                let (_, t2) = self.gear_flank(foot_roll);
+                let n2 = normal_toward(t2, toward_pinion);
+                let shift = -dot(n1, t2) / (rb[1] * foot_roll);
+                let gap = dot(sub(point, foot), n2);
+                (gap, n2, t2, Foot::Flank, foot_roll, 1.0, shift)
+            } else {
+                let d = sub(point, self.fillet_foot(1, point));
+                let u = unit(d);
+                let gap = d[0].hypot(d[1]);
+                (gap, u, [-u[1], u[0]], Foot::Fillet, p.tif_roll(1), 0.0, 0.0)
+            };
         let (lever, lever_turn) = lever_of(point, u, rb[0]);
         Some(Sample {
             roll,
@@ -422,11 +465,11 @@ impl Placed<'_, '_> {
         let toward_pinion = [-toward_gear[0], -toward_gear[1]];
         let (c2, t2c) = self.gear_flank(p.tip_roll(1));
         let n2c = normal_toward(t2c, toward_pinion);
-        let (foot_roll, _) = self.pinion_foot(c2);
-        if foot_roll > p.tip_roll(0) {
+        let nearest = self.pinion_foot(c2);
+        if nearest == Nearest::BeyondTip {
             return None;
         }
-        if foot_roll >= p.tif_roll(0) {
+        if let Nearest::Inside(foot_roll, _) = nearest {
             let at = |e: f64| {
                 let (q, t1) = self.pinion_flank(e);
                 let n1 = normal_toward(t1, toward_gear);
@@ -470,8 +513,7 @@ impl Placed<'_, '_> {
     /// The pinion roll in [lo, hi] whose nearest gear-involute point is the gear's tip, if the
     /// range crosses it (bisection; the foot roll is monotone in the pinion roll).
     fn tip_limit(&self, lo: f64, hi: f64) -> Option<f64> {
-        let gear_tip = self.geometry.pair().tip_roll(1);
-        let beyond = |e: f64| self.gear_foot(self.pinion_flank(e).0).0 > gear_tip;
+        let beyond = |e: f64| self.gear_foot(self.pinion_flank(e).0) == Nearest::BeyondTip;
         let (b_lo, b_hi) = (beyond(lo), beyond(hi));
         if b_lo == b_hi {
             return None;

@@ -4,7 +4,7 @@
 
 use super::test_models::{paper_pair, table_4_case_d, table_4_case_e};
 use super::*;
-use crate::gear::{ProfileDeviation, ReliefShape};
+use crate::gear::{GearData, Pair, ProfileDeviation, ReliefShape};
 
 const POSITIONS: usize = 15;
 
@@ -382,5 +382,54 @@ fn a_tip_corner_beyond_the_path_parts_quadratically_and_closes_by_its_lever() {
         let exponent = (g2 / g1).ln() / (d2 / d1).ln();
         assert!((exponent - 2.0).abs() < 0.02, "exponent {exponent}");
         assert!(f(1e-9).gap.abs() < 1e-12);
+    }
+}
+
+/// A stubby pair of 9 and 11 teeth (m = 5 mm, x = 0.6, 0.5, contact ratio 1.01) from
+/// `spurlab init`: far from the contact, the pinion's tip lies out on the concave side of the
+/// gear's flank, where the nearest-point Newton wanders.
+fn few_teeth_pair() -> Pair {
+    let gear = |teeth: u32, shift_mm: f64, tip_mm: f64, root_mm: f64, bore_mm: f64| GearData {
+        teeth,
+        module: 5e-3,
+        pressure_angle: 20f64.to_radians(),
+        profile_shift: shift_mm * 1e-3,
+        thickness_allowance: 84.0e-6,
+        face_width: 30e-3,
+        hob_tip_radius: 1.9e-3,
+        tip_radius: tip_mm * 0.5e-3,
+        root_radius: root_mm * 0.5e-3,
+        bore_radius: bore_mm * 0.5e-3,
+        mass: 1.0,
+        inertia: 1e-3,
+        youngs_modulus: 206e9,
+        poisson_ratio: 0.3,
+    };
+    Pair::new(
+        gear(9, 3.0, 58.7294, 38.5, 9.625),
+        gear(11, 2.5, 67.7294, 47.5, 17.5),
+        54.3647e-3,
+    )
+    .unwrap()
+}
+
+#[test]
+fn a_far_tip_on_the_concave_side_is_not_taken_for_an_overlap() {
+    // Mid single contact the pinion tip's Newton foot on the gear flank did not converge and
+    // its projection gave a gap of −477 µm, so an STE of −390 µm. The outlines only touch.
+    let pair = few_teeth_pair();
+    let geometry = MeshGeometry::new(&pair);
+    let inv = FlankProfile::involute();
+    let cycle = pair.gears[0].angular_pitch();
+    for i in 0..15 {
+        let theta = cycle * i as f64 / 15.0;
+        let ours = FlankGap::new(&geometry, theta, 0, 150, f64::INFINITY)
+            .minimum([&inv, &inv])
+            .gap;
+        let brute = brute_force_gap(&geometry, theta, 0, [&inv, &inv]);
+        assert!(
+            (ours - brute).abs() < 0.05e-6,
+            "position {i}: {ours:e} against {brute:e}"
+        );
     }
 }

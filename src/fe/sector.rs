@@ -36,6 +36,9 @@
 use serde::{Deserialize, Serialize};
 
 use super::FeError;
+
+/// Thinnest band of rim below the root block, in modules.
+const MIN_BAND_MODULES: f64 = 0.1;
 use super::mesh::{Grid, Mesh, MeshBuilder, graded};
 use crate::gear::Gear;
 
@@ -303,10 +306,14 @@ fn half_pitch(gear: &Gear, div: &Divisions) -> Result<HalfPitch, FeError> {
     let (x_c, y_c) = (p_c[0], p_c[1]);
     let y_k = y_c - 0.6 * x_c;
     let r_m = y_k - 0.6 * x_c;
-    if r_m <= r_bore * 1.05 {
+    // The band needs some thickness for its elements; an absolute bound in modules, not a
+    // fraction of the bore, which refused 3 m rims of large gears.
+    if r_m - r_bore < MIN_BAND_MODULES * gear.data.module {
         return Err(FeError::Mesh(format!(
-            "the rim is too thin to mesh: {:.3} mm between the root block and the bore",
-            (y_k - r_bore) * 1e3
+            "the rim is too thin to mesh: {:.3} mm between the bore and the root circle leaves \
+             {:.3} mm below the root block, less than {MIN_BAND_MODULES} m",
+            (gear.data.root_radius - r_bore) * 1e3,
+            (r_m - r_bore) * 1e3
         )));
     }
 
@@ -486,6 +493,7 @@ pub fn sector_mesh(gear: &Gear, teeth: usize, level: MeshLevel) -> Result<Sector
 mod tests {
     use super::*;
     use crate::fe::test_models::{paper_gear, paper_pinion};
+    use crate::gear::GearData;
 
     /// Smallest and largest corner angle (degrees) of all elements, from the edge tangents.
     fn corner_angles(mesh: &Mesh) -> (f64, f64) {
@@ -576,5 +584,38 @@ mod tests {
                 assert!(lo > 45.0 && hi < 135.0, "corner angles {lo:.1}..{hi:.1}°");
             }
         }
+    }
+
+    /// A large gear of module 2 mm with a rim of `rim` modules under the roots.
+    fn large_gear(rim: f64) -> Gear {
+        let m = 2e-3;
+        Gear::new(GearData {
+            teeth: 100,
+            module: m,
+            profile_shift: 0.0,
+            thickness_allowance: 0.0,
+            hob_tip_radius: 0.38 * m,
+            tip_radius: 51.0 * m,
+            root_radius: 48.75 * m,
+            bore_radius: (48.75 - rim) * m,
+            ..paper_pinion()
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn a_rim_of_three_modules_meshes_on_a_large_gear_and_a_rim_of_one_is_refused() {
+        // A bound relative to the bore (5 %) refused this 3 m rim of a 100-tooth gear.
+        let s = sector_mesh(&large_gear(3.0), 5, MeshLevel::Default).unwrap();
+        let (lo, hi) = corner_angles(&s.mesh);
+        assert!(s.mesh.min_jacobian().0 > 0.0);
+        assert!(lo > 45.0 && hi < 135.0, "corner angles {lo:.1}..{hi:.1}°");
+        let Err(FeError::Mesh(e)) = sector_mesh(&large_gear(1.0), 5, MeshLevel::Default) else {
+            panic!("a 1 m rim meshed");
+        };
+        assert!(
+            e.contains("rim is too thin") && e.contains("2.000 mm"),
+            "{e}"
+        );
     }
 }

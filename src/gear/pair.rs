@@ -531,6 +531,35 @@ mod tests {
     }
 
     #[test]
+    fn a_corner_passing_another_tooth_space_is_no_interference() {
+        // 14/200, m = 2 mm, x = ±0.3: the pinion's corners pass below the gear's TIF far from
+        // the end of contact, in the neighbouring spaces. Measured from the loaded tooth alone
+        // they counted as 86.7 mm (!) of overlap.
+        let shifted = |teeth: u32, x: f64| {
+            let r = 1e-3 * teeth as f64;
+            GearData {
+                profile_shift: 2e-3 * x,
+                tip_radius: r + 2e-3 * (1.0 + x),
+                root_radius: r - 2e-3 * (1.25 - x),
+                bore_radius: 0.4 * r,
+                module: 2e-3,
+                hob_tip_radius: 0.76e-3,
+                ..standard(teeth, 1.0, 1.25)
+            }
+        };
+        let pair = Pair::new(shifted(14, 0.3), shifted(200, -0.3), 214e-3).unwrap();
+        for i in 0..2 {
+            let path = pair.tip_path(i);
+            let mate = &pair.gears[1 - i];
+            if let Some((clearance, radius)) = path.fillet_clearance() {
+                // A clearance is at most half a space, an overlap at most half a tooth.
+                assert!(clearance.abs() <= radius * mate.angular_pitch() / 2.0);
+                assert!(clearance > 0.0, "gear {i}: {clearance:e} at {radius}");
+            }
+        }
+    }
+
+    #[test]
     fn unequal_face_widths_load_the_common_width() {
         let (p, g) = (standard(20, 1.0, 1.25), standard(40, 1.0, 1.25));
         let wide = GearData {

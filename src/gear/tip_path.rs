@@ -15,12 +15,13 @@
 //!
 //! # What is checked along the path
 //! Gear i's two tip corners (radius r_ai, at axis_i ± ψ_i(r_ai)) are mapped into the mate's frame
-//! (ρ, φ). Inside the mate's tip circle they must stay in the tooth space: between the loaded
-//! tooth's right side and its neighbour's left side, h(ρ) < φ − axis_m < 2π/z_m − h(ρ), with
-//! h(ρ) = s(ρ)/(2ρ) the half angular thickness of the mate's real outline at ρ (involute above its
-//! true involute form point, trochoidal fillet below, [`Gear::thickness_at`]). A corner that
-//! crosses into the fillet is tip–fillet (trochoidal) interference; the depth is the largest
-//! circumferential overlap ρ·(h − (φ − axis_m)). The loaded-side corner's normal distance from
+//! (ρ, φ). Inside the mate's tip circle they must stay in a tooth space: |φ_k| > h(ρ), with φ_k
+//! the angle from the axis of the mate's nearest tooth (the loaded one or any other: far from the
+//! end of contact a corner can be in another space) and h(ρ) = s(ρ)/(2ρ) the half angular
+//! thickness of the mate's real outline at ρ (involute above its true involute form point,
+//! trochoidal fillet below, [`Gear::thickness_at`]). A corner that crosses into the fillet is
+//! tip–fillet (trochoidal) interference; the depth is the largest circumferential overlap
+//! ρ·(h − |φ_k|). The loaded-side corner's normal distance from
 //! the mate's involute after the end of the path, r_bm (φ − axis_m − ψ_m(ρ)) (involutes of one base
 //! circle are parallel curves), is the gap that the teeth's deflection closes under load: the
 //! extended contact that the loaded contact ratio counts.
@@ -137,8 +138,11 @@ impl<'a> TipPath<'a> {
                 if c.radius >= rtif || c.radius < rf {
                     continue;
                 }
+                // From the axis of the mate's nearest tooth: far from the end of contact a
+                // corner can lie in another space than the loaded tooth's.
                 let h = m.thickness_at(c.radius) / (2.0 * c.radius);
-                let clearance = c.radius * (c.angle - h).min(pitch - h - c.angle);
+                let from_axis = c.angle - pitch * (c.angle / pitch).round();
+                let clearance = c.radius * (from_axis.abs() - h);
                 if worst.is_none_or(|(w, _)| clearance < w) {
                     worst = Some((clearance, c.radius));
                 }

@@ -39,7 +39,7 @@ pub use benchmark::CaseBenchmark;
 pub use diff_layout::diff_layout;
 pub use engine::{Engine, profiles};
 pub use merge::{MergeOptions, merge};
-pub use preflight::check_contact;
+pub use preflight::{check_contact, check_meshes};
 pub use reproduce::{Reproduction, reproduce};
 pub use results::{CaseResult, LoadResult, Modifications, Optimization, ReliefTable4, Results};
 pub use shard::{ShardManifest, ShardOutcome, ShardSpec, Unit, UnitList, plan, run_shard, split};
@@ -135,6 +135,7 @@ impl Setup {
         source.resolved.seed = study.seed;
         let selected = select_cases(&study, options.only.as_deref())?;
         check_contact(&study, Some(&selected))?;
+        check_meshes(&study)?;
         let templates = match &study.templates {
             Some(dir) => Templates::with_folder(dir).map_err(|e| Error::Usage(e.to_string()))?,
             None => Templates::builtin(),

@@ -9,6 +9,7 @@
 //!   k = max(0, x1 + x2 − (a − a_d)/m) that keeps the clearance, dedendum (1.25 − x) m, cutter
 //!   tip radius 0.38 m, or the largest round in hundredths of m that the cutter tooth holds where
 //!   a pressure angle above about 23° leaves its tip narrower ([`cutter_tip_radius`]);
+//! * a tip that would come out pointed (below 0.2 m thick) topped to 0.25 m thickness;
 //! * a bore that leaves a rim of 3 m under the roots (at least a quarter of the root diameter);
 //! * the normal backlash j_bn,min = 2/3 (0.06 + 0.0005 a + 0.03 m) mm recommended for industrial
 //!   drives (AGMA 2002 / ISO/TR 10064-2 style tables), unless the center distance opens more;
@@ -20,7 +21,7 @@
 //! The text is validated before it is returned, so what `init` writes passes `spurlab check`.
 
 use super::{StudyError, parse};
-use crate::gear::{GearData, Pair, STEEL_DENSITY, inv, inv_inverse, solid_disc};
+use crate::gear::{Gear, GearData, Pair, STEEL_DENSITY, ToothError, inv, inv_inverse, solid_disc};
 
 /// The numbers `spurlab init` starts from (paper units).
 #[derive(Debug, Clone, PartialEq)]
@@ -138,6 +139,7 @@ pub fn starter_study(s: &StarterPair) -> Result<String, StudyError> {
             tip_diameter: m * z + 2.0 * m * (1.0 + x - k),
             root_diameter: d_f,
             bore_diameter: (d_f - 6.0 * m).max(0.25 * d_f),
+            topped: false,
         }
     };
     let drafts = [gear(0), gear(1)];
@@ -173,12 +175,24 @@ pub fn starter_study(s: &StarterPair) -> Result<String, StudyError> {
             e.to_string(),
         )
     };
+    // Pointed tips are topped, once for the nominal teeth and again for the thinned ones.
+    let mut drafts = drafts;
+    let top = |drafts: &mut [GearDraft; 2], allowance_um: f64| {
+        for d in drafts.iter_mut() {
+            if let Some(tip) = topped_tip_radius(data(d, allowance_um)) {
+                d.tip_diameter = written(2e3 * tip, f64::floor);
+                d.topped = true;
+            }
+        }
+    };
+    top(&mut drafts, 0.0);
     let nominal =
         Pair::new(data(&drafts[0], 0.0), data(&drafts[1], 0.0), a * 1e-3).map_err(pair_error)?;
     let open_um = nominal.backlash_loa * 1e6;
     let recommended_um = (2.0 / 3.0 * (0.06 + 0.0005 * a + 0.03 * m) * 1e3).round();
     let backlash_um = recommended_um.max(open_um);
     let allowance_um = (backlash_um - open_um) / (2.0 * alpha.cos());
+    top(&mut drafts, allowance_um);
     let pair = Pair::new(
         data(&drafts[0], allowance_um),
         data(&drafts[1], allowance_um),
@@ -247,7 +261,14 @@ pub fn starter_study(s: &StarterPair) -> Result<String, StudyError> {
             ),
             (
                 format!("    outer_diameter_mm: {:.4}", d.tip_diameter),
-                format!("d + 2 (1 + x - k) m, tip shortening k = {k:.4}"),
+                if d.topped {
+                    format!(
+                        "topped to a tip thickness of {TOPPED_TIP_THICKNESS} m \
+                         (d + 2 (1 + x - k) m is pointed)"
+                    )
+                } else {
+                    format!("d + 2 (1 + x - k) m, tip shortening k = {k:.4}")
+                },
             ),
             (
                 format!("    root_diameter_mm: {:.4}", d.root_diameter),
@@ -395,6 +416,39 @@ struct GearDraft {
     tip_diameter: f64,
     root_diameter: f64,
     bore_diameter: f64,
+    /// Whether the tip was lowered because it came out pointed.
+    topped: bool,
+}
+
+/// Tip thickness (modules) that a topped tip is given, above the check's
+/// [`crate::gear::MIN_TIP_THICKNESS_MODULES`] so that rounding cannot cross it.
+const TOPPED_TIP_THICKNESS: f64 = 0.25;
+
+/// Where the tip of `data` is pointed, the tip radius that leaves it
+/// [`TOPPED_TIP_THICKNESS`] thick (bisection on the involute's thickness); None otherwise, or
+/// where even the pitch circle is too thin.
+fn topped_tip_radius(data: GearData) -> Option<f64> {
+    let Err(ToothError::TooPointed { .. }) = Gear::new(data) else {
+        return None;
+    };
+    let pitch = data.module * data.teeth as f64 / 2.0;
+    // With its tip at the pitch circle the gear's involute, and so its thickness, is the same.
+    let probe = Gear::new(GearData {
+        tip_radius: pitch,
+        ..data
+    })
+    .ok()?;
+    let target = TOPPED_TIP_THICKNESS * data.module;
+    let (mut lo, mut hi) = (pitch, data.tip_radius);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if probe.thickness_at(mid) >= target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Some(lo)
 }
 
 #[cfg(test)]
@@ -496,6 +550,28 @@ mod tests {
         // The full round is (π/4 − 1.25 tan 25°) cos 25° / (1 − sin 25°) = 0.3178 m.
         assert!(text.contains("hob_tip_radius_mm: 0.9300"), "{text}");
         assert!((cutter_tip_radius(20f64.to_radians()) - 0.38).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_pointed_tip_is_topped_to_a_quarter_module() {
+        // 18 teeth at 30° with x = 0.2: the tip d + 2 (1 + x) m is 0.781 mm thick, below 0.2 m.
+        let steep = StarterPair {
+            teeth: [18, 54],
+            module_mm: 4.0,
+            pressure_angle_deg: 30.0,
+            shift: Some([0.2, 0.0]),
+            ..standard()
+        };
+        let text = starter_study(&steep).unwrap();
+        assert!(
+            text.contains("topped to a tip thickness of 0.25 m"),
+            "{text}"
+        );
+        let study = parse(&text).unwrap();
+        let pinion = &study.pair.gears[0];
+        let tip = pinion.thickness_at(pinion.tip_radius());
+        assert!((tip / 4e-3 - 0.25).abs() < 1e-3, "{tip}");
+        assert!(pinion.tip_radius() < (36.0 + 4.8) * 1e-3);
     }
 
     #[test]
