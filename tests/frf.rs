@@ -14,7 +14,7 @@
 //! located to 1/25 of the sweep's spacing by a finer continuation without the sweeps' secant
 //! extrapolation (which can jump off a stable orbit: see `check_jumps`).
 
-use spurlab::dynamics::continuation::{BifurcationKind, Frf, FrfBranch};
+use spurlab::dynamics::continuation::{BifurcationKind, EndKind, Frf, FrfBranch};
 use spurlab::dynamics::{Branch, Initial, Sweep, SweepSettings, speed_response};
 use spurlab::fe::ComplianceCache;
 use spurlab::pipeline::Engine;
@@ -186,6 +186,31 @@ fn case_a_at_33_percent_perturbed_start_lies_on_stable_branches() {
     assert_eq!(c.on_branch, c.periodic);
     assert_eq!(c.no_branch_of_period, 0);
     assert!(c.not_periodic <= 9, "{} not periodic", c.not_periodic);
+}
+
+#[test]
+fn both_period_doublings_of_a_bubble_get_its_doubled_branch() {
+    // At 155.1 N m a period-4 branch born at the period doubling of a period-2 branch at
+    // 7963 rpm collapses back onto it at the one at 7040 rpm. The switch at 7040 rpm, tried
+    // first, did not converge and was reported as a failure; it is that same branch.
+    let (_, _, frf, _) = case_a(2);
+    assert!(frf.failures.is_empty(), "{:#?}", frf.failures);
+    let pd = |rpm: f64| {
+        frf.bifurcations
+            .iter()
+            .find(|b| b.kind == BifurcationKind::PeriodDoubling && (b.rpm - rpm).abs() < 5.0)
+            .unwrap_or_else(|| panic!("no period doubling near {rpm} rpm"))
+    };
+    let (low, high) = (pd(7040.0), pd(7963.0));
+    assert_eq!(low.branch, high.branch);
+    let doubled = high.doubled_branch.expect("a switch at 7963 rpm");
+    assert_eq!(low.doubled_branch, Some(doubled));
+    let ends = &frf.branches[doubled].ends;
+    assert!(
+        ends.iter()
+            .any(|e| e.kind == EndKind::Collapsed && (e.rpm - low.rpm).abs() < 1.0),
+        "{ends:?}"
+    );
 }
 
 /// The stable stretch of branch `b` from the orbit at (rpm, rms) towards the speed `towards`:

@@ -21,6 +21,9 @@
 //! the speed, solved by Newton at exactly that speed from the interpolated point; repeats (the
 //! same orbit from two segments) are dropped.
 //!
+//! A period doubling where an earlier doubled branch already ends by collapsing (the two period
+//! doublings of a bubble) gets that branch as its doubled branch, without a switch of its own.
+//!
 //! Failures (a start whose Newton iteration does not converge, a step-size collapse, an empty
 //! range) are reported per branch in [`Frf::failures`]; the other branches go on. The result
 //! depends only on the inputs: branches are computed in a fixed order, and the orbits at the
@@ -272,6 +275,8 @@ struct Builder<'a, S: ForcedSystem> {
     pending: std::collections::VecDeque<(usize, usize)>,
     /// The doubled branch of each period doubling handled: (branch, point) → branch.
     doubled: Vec<((usize, usize), usize)>,
+    /// Period doublings whose switch failed, with the failure, until [`Self::settle_unswitched`].
+    unswitched: Vec<((usize, usize), FrfFailure)>,
 }
 
 impl<S: ForcedSystem> Builder<'_, S> {
@@ -479,6 +484,10 @@ impl<S: ForcedSystem> Builder<'_, S> {
     fn switch_all(&mut self) {
         while let Some((b, i)) = self.pending.pop_front() {
             let pd = self.branches[b].points[i].orbit.clone();
+            if let Some(existing) = self.collapsed_at(&pd) {
+                self.doubled.push(((b, i), existing));
+                continue;
+            }
             match switch_at_period_doubling(self.system, &pd, self.s) {
                 Ok(start) => {
                     if let Some(existing) = self.on_branch(&start.orbit) {
@@ -488,18 +497,58 @@ impl<S: ForcedSystem> Builder<'_, S> {
                     self.doubled.push(((b, i), self.branches.len()));
                     self.add(start, Source::PeriodDoubling, Some(b), true);
                 }
-                Err(e) => self.failures.push(FrfFailure {
-                    branch: Some(b),
-                    rpm: self.rpm(pd.omega),
-                    message: format!(
-                        "branch {b}: no switch onto the period-{} branch at the period \
-                         doubling at {} rpm: {e}",
-                        2 * pd.period,
-                        sig(self.rpm(pd.omega))
-                    ),
-                }),
+                Err(e) => self.unswitched.push((
+                    (b, i),
+                    FrfFailure {
+                        branch: Some(b),
+                        rpm: self.rpm(pd.omega),
+                        message: format!(
+                            "branch {b}: no switch onto the period-{} branch at the period \
+                             doubling at {} rpm: {e}",
+                            2 * pd.period,
+                            sig(self.rpm(pd.omega))
+                        ),
+                    },
+                )),
             }
         }
+    }
+
+    /// The switches that failed: a doubled branch computed after the attempt may end at the
+    /// period doubling (the other end of a bubble); the rest are failures.
+    fn settle_unswitched(&mut self) {
+        for ((b, i), failure) in std::mem::take(&mut self.unswitched) {
+            match self.collapsed_at(&self.branches[b].points[i].orbit) {
+                Some(existing) => self.doubled.push(((b, i), existing)),
+                None => self.failures.push(failure),
+            }
+        }
+    }
+
+    /// The doubled branch computed so far that ends by collapsing onto the period-doubling
+    /// orbit `pd`: a branch of period 2n born at one period doubling of a period-n branch can
+    /// end at another (a bubble), and that one needs no switch of its own. Its end is where the
+    /// doubled orbits are within [`COLLAPSE_GAP`] of twice a period-n orbit, so within
+    /// [`FAR`] of `pd`'s section point, at a speed within 1e-4 of its.
+    fn collapsed_at(&self, pd: &Orbit) -> Option<usize> {
+        let x = pd.point();
+        self.branches.iter().position(|b| {
+            b.period == 2 * pd.period
+                && b.ends
+                    .iter()
+                    .zip([b.points.first(), b.points.last()])
+                    .any(|(end, p)| {
+                        end.kind == EndKind::Collapsed
+                            && p.is_some_and(|p| {
+                                (p.orbit.omega - pd.omega).abs() <= 1e-4 * pd.omega
+                                    && p.orbit
+                                        .map
+                                        .iterates
+                                        .iter()
+                                        .any(|&it| max_dist(it, x) <= FAR)
+                            })
+                    })
+        })
     }
 
     /// A start at `orbit`, its tangent pointing to higher speeds.
@@ -622,6 +671,7 @@ pub fn frequency_response<S: ForcedSystem>(
         seeds: SeedCounts::default(),
         pending: Default::default(),
         doubled: Vec::new(),
+        unswitched: Vec::new(),
     };
     if !(lo > 0.0 && lo < hi && hi.is_finite()) {
         b.failures.push(FrfFailure {
@@ -658,6 +708,7 @@ pub fn frequency_response<S: ForcedSystem>(
         for seed in seeds {
             b.seed(seed);
         }
+        b.settle_unswitched();
         if b.branches.is_empty() {
             b.failures.push(FrfFailure {
                 branch: None,
