@@ -326,11 +326,11 @@ impl Axis {
     }
 }
 
-/// Where the legend goes inside the plot.
+/// Where the legend goes: in a corner of the plot, or beside it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum LegendPosition {
-    /// The corner covering the fewest data points.
+    /// A corner whose box covers no data, else beside the plot.
     #[default]
     Auto,
     /// Upper left corner.
@@ -341,6 +341,8 @@ pub enum LegendPosition {
     LowerLeft,
     /// Lower right corner.
     LowerRight,
+    /// Beside the plot, right of its frame (the plot narrows to make room).
+    Right,
     /// No legend.
     Hidden,
 }

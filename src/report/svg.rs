@@ -320,8 +320,11 @@ struct Layout {
     y: AxisLayout,
     y_area: u32,
     x_area: u32,
-    /// Right margin: room for half of the last x tick label, which is centred on the frame.
+    /// Right margin: room for half of the last x tick label, which is centred on the frame, and
+    /// for the legend where it goes beside the plot.
     right_margin: u32,
+    /// Where the legend goes: a corner, beside the plot ([`LegendPosition::Right`]), or hidden.
+    legend: LegendPosition,
 }
 
 /// Label area sizes (left, bottom) and the right margin, from the tick label widths.
@@ -440,7 +443,7 @@ impl Layout {
                 }
             }
         }
-        layout
+        layout.place_legend(fig, equal)
     }
 
     fn with_ranges(fig: &Figure, xr: (f64, f64), yr: (f64, f64)) -> Self {
@@ -453,7 +456,35 @@ impl Layout {
             y_area,
             x_area,
             right_margin,
+            legend: fig.legend,
         }
+    }
+
+    /// Places the legend: `Auto` takes the corner whose box covers no data; where every corner
+    /// covers some, the legend goes beside the plot, which then narrows (not for equal-aspect
+    /// figures, whose ranges were fitted to the plot's pixels: they keep the best corner).
+    fn place_legend(mut self, fig: &Figure, equal: bool) -> Self {
+        let (styles, band_colors) = resolve(fig);
+        let entries = legend_entries(fig, &styles, &band_colors);
+        if entries.is_empty() {
+            self.legend = LegendPosition::Hidden;
+            return self;
+        }
+        let (w, h) = legend_size(&entries);
+        if fig.legend == LegendPosition::Auto {
+            let (pw, ph) = self.plot_pixels(fig);
+            let (corner, covered) =
+                auto_legend_corner(fig, &self, f64::from(w + 8) / pw, f64::from(h + 8) / ph);
+            self.legend = if covered > 0 && !equal {
+                LegendPosition::Right
+            } else {
+                corner
+            };
+        }
+        if self.legend == LegendPosition::Right {
+            self.right_margin = self.right_margin.max(MARGIN) + LEGEND_BESIDE_GAP + w as u32;
+        }
+        self
     }
 
     /// Size of the plotting area in pixels.
@@ -812,8 +843,9 @@ fn marker_glyph(at: (f64, f64), marker: Marker, color: RGBColor) -> Glyph<(f64, 
     }
 }
 
-/// The corner with the fewest data points under a legend box of the given fractional size.
-fn auto_legend_corner(fig: &Figure, l: &Layout, box_w: f64, box_h: f64) -> LegendPosition {
+/// The corner with the fewest data points under a legend box of the given fractional size, and
+/// how many it covers.
+fn auto_legend_corner(fig: &Figure, l: &Layout, box_w: f64, box_h: f64) -> (LegendPosition, usize) {
     let (sx, sy) = (fig.x.scale, fig.y.scale);
     let norm = |(x, y): (f64, f64)| {
         (
@@ -868,9 +900,9 @@ fn auto_legend_corner(fig: &Figure, l: &Layout, box_w: f64, box_h: f64) -> Legen
     };
     corners
         .iter()
-        .min_by_key(|(_, x0, y0)| count(*x0, *y0))
-        .map(|c| c.0)
-        .unwrap_or(LegendPosition::UpperRight)
+        .map(|&(corner, x0, y0)| (corner, count(x0, y0)))
+        .min_by_key(|&(_, n)| n)
+        .unwrap_or((LegendPosition::UpperRight, 0))
 }
 
 type Chart<'a, 'b> = ChartContext<
@@ -975,10 +1007,16 @@ fn draw_chart(
         BLACK.stroke_width(1),
     )))?;
 
-    if fig.legend != LegendPosition::Hidden {
+    if l.legend != LegendPosition::Hidden {
         let entries = legend_entries(fig, &styles, &band_colors);
-        if !entries.is_empty() {
-            draw_legend(&chart.plotting_area().strip_coord_spec(), fig, l, &entries)?;
+        let plot = chart.plotting_area().strip_coord_spec();
+        if l.legend == LegendPosition::Right {
+            // Beside the frame, level with its top, in the root's pixels.
+            let (px, py) = plot.get_base_pixel();
+            let x0 = px + plot.dim_in_pixel().0 as i32 + LEGEND_BESIDE_GAP as i32;
+            draw_legend_box(root, (x0, py), &entries)?;
+        } else {
+            draw_legend(&plot, l.legend, &entries)?;
         }
     }
     Ok(())
@@ -1038,6 +1076,8 @@ pub(super) fn text_width_px(text: &str, px: f64) -> f64 {
 const LEGEND_PAD: i32 = 8;
 const LEGEND_GLYPH: i32 = 22;
 const LEGEND_GAP: i32 = 7;
+/// Pixels between the frame and a legend beside it.
+const LEGEND_BESIDE_GAP: u32 = 12;
 const LEGEND_ROW: f64 = 1.55 * LEGEND_PX;
 
 /// Legend box size in pixels.
@@ -1051,32 +1091,33 @@ fn legend_size(entries: &[LegendEntry]) -> (i32, i32) {
     (w, h)
 }
 
+/// The legend in corner `pos` of the plotting area `area`.
 fn draw_legend(
     area: &DrawingArea<SVGBackend<'_>, Shift>,
-    fig: &Figure,
-    l: &Layout,
+    pos: LegendPosition,
     entries: &[LegendEntry],
 ) -> DrawResult<()> {
-    use plotters::style::text_anchor::{HPos, Pos, VPos};
     let (pw, ph) = area.dim_in_pixel();
     let (w, h) = legend_size(entries);
-    let pos = match fig.legend {
-        LegendPosition::Auto => auto_legend_corner(
-            fig,
-            l,
-            f64::from(w + 8) / f64::from(pw),
-            f64::from(h + 8) / f64::from(ph),
-        ),
-        p => p,
-    };
     let inset = 6;
     let (pw, ph) = (pw as i32, ph as i32);
-    let (x0, y0) = match pos {
+    let at = match pos {
         LegendPosition::UpperLeft => (inset, inset),
         LegendPosition::LowerLeft => (inset, ph - h - inset),
         LegendPosition::LowerRight => (pw - w - inset, ph - h - inset),
         _ => (pw - w - inset, inset),
     };
+    draw_legend_box(area, at, entries)
+}
+
+/// The legend box with its upper left corner at `(x0, y0)` of `area`.
+fn draw_legend_box(
+    area: &DrawingArea<SVGBackend<'_>, Shift>,
+    (x0, y0): (i32, i32),
+    entries: &[LegendEntry],
+) -> DrawResult<()> {
+    use plotters::style::text_anchor::{HPos, Pos, VPos};
+    let (w, h) = legend_size(entries);
     area.draw(&Rectangle::new(
         [(x0, y0), (x0 + w, y0 + h)],
         WHITE.mix(0.9).filled(),
@@ -1232,6 +1273,39 @@ fn draw_series(
 mod tests {
     use super::super::figure::{Axis, Band, Series};
     use super::*;
+
+    #[test]
+    fn a_legend_that_would_cover_data_in_every_corner_goes_beside_the_plot() {
+        let fig = |points: Vec<(f64, f64)>| {
+            let axis = |name: &str| Axis::new(name, "m").range(0.0, 1.0);
+            Figure::new("f", "t", axis("x"), axis("y"))
+                .with_series(Series::line("a line with a long enough name", points))
+        };
+        // A diagonal leaves corners free: the legend stays inside.
+        let diagonal = fig(vec![(0.02, 0.02), (0.98, 0.98)]);
+        let inside = Layout::new(&diagonal);
+        assert_ne!(inside.legend, LegendPosition::Right);
+        // A zigzag through all four corners leaves none: beside the plot, which narrows.
+        let zigzag = fig(vec![(0.02, 0.02), (0.02, 0.98), (0.98, 0.02), (0.98, 0.98)]);
+        let beside = Layout::new(&zigzag);
+        assert_eq!(beside.legend, LegendPosition::Right);
+        assert!(beside.plot_pixels(&zigzag).0 < inside.plot_pixels(&diagonal).0 - 100.0);
+        // Drawn right of the frame: the legend box starts past the plot's right edge.
+        let svg = zigzag.to_svg().unwrap();
+        let frame_right = f64::from(MARGIN + beside.y_area) + beside.plot_pixels(&zigzag).0;
+        let box_x = svg
+            .split("<rect")
+            .filter_map(|r| {
+                r.split("x=\"")
+                    .nth(1)?
+                    .split('"')
+                    .next()?
+                    .parse::<f64>()
+                    .ok()
+            })
+            .fold(0.0, f64::max);
+        assert!(box_x > frame_right, "{box_x} {frame_right}");
+    }
 
     #[test]
     fn tick_labels_share_decimals_and_snap_negative_zero() {
