@@ -294,27 +294,30 @@ fn nearest_on_flank(
     start: f64,
     rolls: (f64, f64),
 ) -> Nearest {
+    // The Newton step at a roll, d|p − q|/ds = −(p − q)·t over ds/dε = r_b ε, and the point q.
+    let step_at = |e: f64| {
+        let (q, t) = f(e);
+        (dot(sub(p, q), t) / (rb * e.max(1e-3)), q)
+    };
     let mut roll = start;
     let mut converged = false;
     for _ in 0..30 {
-        let (q, t) = f(roll);
-        // d|p − q|/ds = −(p − q)·t, arc length s = r_b ε dε.
-        let step = dot(sub(p, q), t) / (rb * roll.max(1e-3));
+        let step = step_at(roll).0;
         roll += step;
         if step.abs() < 1e-15 {
             converged = true;
             break;
         }
     }
-    let distance = |e: f64| {
-        let d = sub(p, f(e).0);
-        d[0].hypot(d[1])
-    };
-    let (form, tip) = rolls;
+    let (last, foot) = step_at(roll);
     // A last step of 1e-12 rad is 1e-14 m of arc: converged for any purpose here.
-    let last = dot(sub(p, f(roll).0), f(roll).1) / (rb * roll.max(1e-3));
     converged |= last.abs() < 1e-12;
+    let (form, tip) = rolls;
     if !converged {
+        let distance = |e: f64| {
+            let d = sub(p, f(e).0);
+            d[0].hypot(d[1])
+        };
         return if distance(tip) <= distance(form) {
             Nearest::BeyondTip
         } else {
@@ -326,7 +329,7 @@ fn nearest_on_flank(
     } else if roll < form {
         Nearest::BelowForm
     } else {
-        Nearest::Inside(roll, f(roll).0)
+        Nearest::Inside(roll, foot)
     }
 }
 

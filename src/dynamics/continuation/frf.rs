@@ -532,22 +532,20 @@ impl<S: ForcedSystem> Builder<'_, S> {
     /// [`FAR`] of `pd`'s section point, at a speed within 1e-4 of its.
     fn collapsed_at(&self, pd: &Orbit) -> Option<usize> {
         let x = pd.point();
-        self.branches.iter().position(|b| {
-            b.period == 2 * pd.period
-                && b.ends
+        let at_pd = |p: &Point| {
+            (p.orbit.omega - pd.omega).abs() <= 1e-4 * pd.omega
+                && p.orbit
+                    .map
+                    .iterates
                     .iter()
-                    .zip([b.points.first(), b.points.last()])
-                    .any(|(end, p)| {
-                        end.kind == EndKind::Collapsed
-                            && p.is_some_and(|p| {
-                                (p.orbit.omega - pd.omega).abs() <= 1e-4 * pd.omega
-                                    && p.orbit
-                                        .map
-                                        .iterates
-                                        .iter()
-                                        .any(|&it| max_dist(it, x) <= FAR)
-                            })
-                    })
+                    .any(|&it| max_dist(it, x) <= FAR)
+        };
+        self.branches.iter().position(|b| {
+            let ends = b.ends.iter().zip([b.points.first(), b.points.last()]);
+            b.period == 2 * pd.period
+                && ends
+                    .filter(|(end, _)| end.kind == EndKind::Collapsed)
+                    .any(|(_, p)| p.is_some_and(at_pd))
         })
     }
 
