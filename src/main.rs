@@ -206,6 +206,15 @@ enum Command {
         #[arg(long, value_name = "DIR")]
         report: Option<PathBuf>,
     },
+    /// Writes an archive's report again from its results, manifest and study, computing
+    /// nothing (after a change of templates or of spurlab's report).
+    Report {
+        /// The archive (a folder written by `spurlab run`).
+        archive: PathBuf,
+        /// Where to write the archive with its new report (default: the archive itself).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Run the study an archive holds again (its seed, its cases) and compare the results with
     /// the archive's; exit 0 when they agree, 1 when they differ, 2 on bad input.
     Reproduce {
@@ -480,6 +489,11 @@ fn dispatch(command: Command) -> spurlab::Result<u8> {
                 print!("{}", diff.summary.to_text());
             }
             return Ok(diff.exit_code() as u8);
+        }
+        Command::Report { archive, out } => {
+            let out = out.unwrap_or_else(|| archive.clone());
+            spurlab::archive::redocument(&archive, &out)?;
+            eprintln!("wrote {}", out.display());
         }
         Command::Reproduce {
             archive,

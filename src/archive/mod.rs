@@ -15,12 +15,14 @@
 //! `run` writes, byte for byte in `results.json`, through the same `write_archive`.
 
 mod merge;
+mod redocument;
 mod reproduce;
 mod shard;
 mod whole;
 pub mod write;
 
 pub use merge::{MergeOptions, merge};
+pub use redocument::redocument;
 pub use reproduce::{Reproduction, reproduce};
 pub use shard::{ShardManifest, ShardOutcome, ShardSpec, UnitList, plan, run_shard, split};
 pub use whole::{RunOptions, RunOutcome, run, run_study};
