@@ -55,8 +55,16 @@ fn relief(pair: &Pair, i: usize, t: &ReliefTable4) -> Relief {
     }
 }
 
-/// Writes the report of the archive `archive` into `out` (which may be `archive` itself).
-pub fn redocument(archive: &Path, out: &Path) -> Result<()> {
+/// An archive read back: what the report is made of.
+struct Loaded {
+    study: crate::study::Study,
+    run: RunData,
+    results: crate::results::Results,
+    manifest: Manifest,
+    archived: crate::report::ArchivedStudy,
+}
+
+fn load(archive: &Path) -> Result<Loaded> {
     let manifest_file = archive.join("manifest.json");
     let manifest_bytes = read(&manifest_file)?;
     let manifest: Manifest =
@@ -105,6 +113,24 @@ pub fn redocument(archive: &Path, out: &Path) -> Result<()> {
             .collect(),
     };
     let results = run.results_with(PairSummary::new(&study.pair));
+    Ok(Loaded {
+        study,
+        run,
+        results,
+        manifest,
+        archived,
+    })
+}
+
+/// Writes the report of the archive `archive` into `out` (which may be `archive` itself).
+pub fn redocument(archive: &Path, out: &Path) -> Result<()> {
+    let Loaded {
+        study,
+        run,
+        results,
+        manifest,
+        archived,
+    } = load(archive)?;
     let context = crate::document::context(&study, &run, &results, &manifest)?;
     let mut files = Vec::new();
     for path in archived.given.iter().chain([&archived.resolved]) {
@@ -120,4 +146,68 @@ pub fn redocument(archive: &Path, out: &Path) -> Result<()> {
         _ => Templates::builtin(),
     };
     write::write(out, &context, &templates, &results, &manifest, files)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::report::{Block, Figure};
+
+    fn context_of(archive: &str) -> crate::report::ReportContext {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join(archive);
+        let l = load(&dir).unwrap();
+        crate::document::context(&l.study, &l.run, &l.results, &l.manifest).unwrap()
+    }
+
+    /// The figures whose caption names a figure of the paper, by its number.
+    fn paper_figures(ctx: &crate::report::ReportContext) -> Vec<(u32, Figure)> {
+        let mut out = Vec::new();
+        for s in &ctx.sections {
+            for b in &s.blocks {
+                if let Block::Figure(f) = b
+                    && let Some(rest) = f.caption.strip_prefix("Paper Fig. ")
+                {
+                    let n: String = rest.chars().take_while(char::is_ascii_digit).collect();
+                    out.push((n.parse().unwrap(), (**f).clone()));
+                }
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn every_curve_of_a_paper_figure_spans_a_fifth_of_its_height() {
+        for archive in ["reports/paper", "reports/paper-quick"] {
+            let figures = paper_figures(&context_of(archive));
+            let mut numbers: Vec<u32> = figures.iter().map(|(n, _)| *n).collect();
+            numbers.sort_unstable();
+            assert_eq!(numbers, [3, 4, 5, 7], "{archive}: paper figures");
+            for (n, f) in &figures {
+                for series in &f.series {
+                    let share =
+                        f.y.share_of(series.points.iter().map(|p| p.1))
+                            .unwrap_or_else(|| panic!("{archive} Fig. {n}: the y range is fitted"));
+                    assert!(
+                        share >= 0.2,
+                        "{archive}, counterpart of paper Fig. {n} ({}): {:?} spans {:.0} % of \
+                         the height",
+                        f.id,
+                        series.name,
+                        100.0 * share
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_linear_axis_from_zero_flattens_the_small_optima_of_fig_3() {
+        // The check can fail: on the linear 0–2 axis the report used before, B and C (mean
+        // RMS 0.005 and 0.003) lie flat at zero.
+        let figures = paper_figures(&context_of("reports/paper"));
+        let (_, fig3) = figures.iter().find(|(n, _)| *n == 3).unwrap();
+        let linear = crate::report::Axis::new("RMS", "").range(0.0, 2.0);
+        let b = fig3.series.iter().find(|s| s.name == "B").unwrap();
+        assert!(linear.share_of(b.points.iter().map(|p| p.1)).unwrap() < 0.05);
+    }
 }

@@ -4,14 +4,15 @@
 //! sweeps beside the perturbed start, which show the coexisting branches and the jumps. A case
 //! with a frequency response gets its branch curves instead (`frf.rs`).
 
+use crate::dynamics::continuation::Frf;
 use crate::dynamics::{Branch, Initial, Sweep};
-use crate::report::{Axis, Dash, Figure, PALETTE, Section, Series};
+use crate::report::{Axis, Band, Dash, Figure, PALETTE, Section, Series};
 
 use super::doc::{
     Doc, GREY, MARKERS, Style, and_list, finite_points, lower_first, mean_rms, peak_rms,
     resonance_rpm, sig,
 };
-use super::plots::{curve, rms_axis, speed_axis};
+use super::plots::{curve, log_rms_axis, rms_axis, speed_axis};
 
 /// The paper's Fig. 3 cases, compared at the nominal load.
 const FIG3_CASES: [&str; 3] = ["A", "B", "C"];
@@ -23,6 +24,45 @@ fn paper_figure_of(name: &str) -> Option<u32> {
         "E" => Some(5),
         _ => None,
     }
+}
+
+/// What the light bands of a paper figure's counterpart are, said once in its caption.
+const ENVELOPE_NOTE: &str = "Light bands, in each curve's colour: the range of the stable \
+                             periodic orbits at each speed (the frequency response), where \
+                             several coexist; the curve is the perturbed start that the paper \
+                             plots; logarithmic RMS axis. ";
+
+/// The range (lowest, highest) of the stable periodic orbits of `frf` at the speeds of `rpm`,
+/// in runs of consecutive speeds that have one (a band is not drawn across a gap).
+fn stable_envelope(frf: &Frf, rpm: &[f64]) -> Vec<Vec<(f64, f64, f64)>> {
+    let mut runs: Vec<Vec<(f64, f64, f64)>> = vec![Vec::new()];
+    for &n in rpm {
+        let at: Vec<f64> = super::frf::stable_at(frf, n)
+            .into_iter()
+            .filter(|v| v.is_finite() && *v > 0.0)
+            .collect();
+        let lo = at.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = at.iter().copied().fold(0.0, f64::max);
+        match runs.last_mut() {
+            Some(run) if hi > 0.0 => run.push((n, lo, hi)),
+            Some(run) if !run.is_empty() => runs.push(Vec::new()),
+            _ => {}
+        }
+    }
+    runs.retain(|r| r.len() >= 2);
+    runs
+}
+
+/// The log axis of a paper figure's counterpart: over its curves and its bands.
+fn paper_axis(items: &[(String, &Sweep)], bands: &[(String, Vec<Vec<(f64, f64, f64)>>)]) -> Axis {
+    let curves = items
+        .iter()
+        .flat_map(|(_, sw)| finite_points(&sw.rpm, &sw.response.rms))
+        .map(|p| p.1);
+    let bands = bands
+        .iter()
+        .flat_map(|(_, runs)| runs.iter().flatten().flat_map(|p| [p.1, p.2]));
+    log_rms_axis(curves.chain(bands))
 }
 
 /// The style of the load at index `i` in a figure of one case at several loads.
@@ -130,17 +170,18 @@ pub(super) fn section(doc: &Doc) -> Option<Section> {
         if doc.same_profile_as(&c.name).is_some() {
             continue;
         }
-        // Its frequency response replaces the sweeps' curves.
-        if super::frf::has_frf(doc, &c.name) {
-            s = super::frf::case_blocks(doc, &c.name, s);
-            continue;
-        }
         let n_sweeps = c.result.loads.iter().filter(|l| l.sweep.is_some()).count();
-        if n_sweeps < 2 {
-            continue;
+        let paper_fig = paper_figure_of(&c.name).filter(|_| doc.paper_has(&c.name));
+        let has_frf = super::frf::has_frf(doc, &c.name);
+        // The paper's Figs. 4 and 5 always; other cases' load figures only where no frequency
+        // response draws their branches instead.
+        if n_sweeps >= 2 && (paper_fig.is_some() || !has_frf) {
+            let (text, fig) = case_figure(doc, &c.name, &axis);
+            s = s.text(text).figure(fig);
         }
-        let (text, fig) = case_figure(doc, &c.name, &axis);
-        s = s.text(text).figure(fig);
+        if has_frf {
+            s = super::frf::case_blocks(doc, &c.name, s);
+        }
     }
     for c in doc.cases() {
         for l in &c.result.loads {
@@ -193,23 +234,55 @@ fn comparison_figure(doc: &Doc, axis: &Axis) -> Option<(String, Figure)> {
                 .map(|r| format!("{n}, {}", lower_first(&r.title)))
         })
         .collect();
+    let bands: Vec<(String, Vec<Vec<(f64, f64, f64)>>)> = if is_paper {
+        items
+            .iter()
+            .filter_map(|(n, sw)| {
+                let frf = doc.load(n, &nominal.name)?.frf.as_ref()?;
+                Some((n.clone(), stable_envelope(frf, &sw.rpm)))
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let y = if is_paper {
+        paper_axis(&items, &bands)
+    } else {
+        axis.clone()
+    };
+    let case_list = and_list(&names.iter().map(|s| s.to_string()).collect::<Vec<_>>());
+    let caption = if is_paper {
+        format!(
+            "Paper Fig. 3: cases {case_list} at {} — compare the order of the curves (the paper              has B lowest, A highest). {}. {}{}{}",
+            doc.load_label(&nominal.name),
+            titles.join("; "),
+            if bands.is_empty() { "" } else { ENVELOPE_NOTE },
+            resonance_note(&items),
+            failures_note(&items)
+        )
+    } else {
+        format!(
+            "RMS of x̄ = DTE/b in steady state from the perturbed start: {}. {}{}",
+            titles.join("; "),
+            resonance_note(&items),
+            failures_note(&items)
+        )
+    };
     let mut f = Figure::new(
         id.clone(),
         format!(
-            "DTE RMS against pinion speed, cases {}, {}",
-            and_list(&names.iter().map(|s| s.to_string()).collect::<Vec<_>>()),
+            "DTE RMS against pinion speed, cases {case_list}, {}",
             doc.load_label(&nominal.name)
         ),
         speed_axis(),
-        axis.clone(),
+        y,
     )
-    .caption(format!(
-        "RMS of x̄ = DTE/b in steady state from the perturbed start{}: {}. {}{}",
-        if is_paper { "; the paper's Fig. 3" } else { "" },
-        titles.join("; "),
-        resonance_note(&items),
-        failures_note(&items)
-    ));
+    .caption(caption);
+    for (name, runs) in &bands {
+        for run in runs {
+            f = f.with_band(Band::new("", run.clone()).color(doc.style(name).color));
+        }
+    }
     for (name, sw) in &items {
         f = f.with_series(curve(
             name.clone(),
@@ -238,7 +311,7 @@ fn comparison_figure(doc: &Doc, axis: &Axis) -> Option<(String, Figure)> {
         "[[fig:{id}]] compares the cases at the nominal load{}. Averaged over the speeds, the RMS \
          of x̄ is, from the lowest: {}. The highest RMS of each case: {}.",
         if is_paper {
-            ", as the paper's Fig. 3"
+            ", as paper Fig. 3 does"
         } else {
             ""
         },
@@ -262,6 +335,40 @@ fn case_figure(doc: &Doc, name: &str, axis: &Axis) -> (String, Figure) {
     let paper_fig = paper_figure_of(name).filter(|_| doc.paper_has(name));
     let counterpart = doc.paper_optimum_of(name);
     let id = doc.id(&["dte", name, "loads"]);
+    let bands: Vec<(String, Vec<Vec<(f64, f64, f64)>>)> = if paper_fig.is_some() {
+        r.loads
+            .iter()
+            .filter_map(|l| {
+                let (sw, frf) = (l.sweep.as_ref()?, l.frf.as_ref()?);
+                Some((doc.load_label(&l.name), stable_envelope(frf, &sw.rpm)))
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let y = if paper_fig.is_some() {
+        paper_axis(&items, &bands)
+    } else {
+        axis.clone()
+    };
+    let caption = match paper_fig {
+        Some(k) => format!(
+            "Paper Fig. {k}: case {name} ({}) at its {} loads — compare the order of the loads \
+             (the paper has the highest vibration at the largest torque, the lowest at 33 %). \
+             {}{}{}",
+            lower_first(&r.title),
+            items.len(),
+            if bands.is_empty() { "" } else { ENVELOPE_NOTE },
+            resonance_note(&items),
+            failures_note(&items)
+        ),
+        None => format!(
+            "Case {name} ({}) at each load, perturbed start. {}{}",
+            lower_first(&r.title),
+            resonance_note(&items),
+            failures_note(&items)
+        ),
+    };
     let mut f = Figure::new(
         id.clone(),
         format!(
@@ -269,15 +376,18 @@ fn case_figure(doc: &Doc, name: &str, axis: &Axis) -> (String, Figure) {
             items.len()
         ),
         speed_axis(),
-        axis.clone(),
+        y,
     )
-    .caption(format!(
-        "Case {name} ({}) at each load, perturbed start{}. {}{}",
-        lower_first(&r.title),
-        paper_fig.map_or(String::new(), |k| format!("; the paper's Fig. {k}")),
-        resonance_note(&items),
-        failures_note(&items)
-    ));
+    .caption(caption);
+    for (label, runs) in &bands {
+        let color = items
+            .iter()
+            .position(|(l, _)| l == label)
+            .map_or(GREY, |k| load_style(k).color);
+        for run in runs {
+            f = f.with_band(Band::new("", run.clone()).color(color));
+        }
+    }
     for (i, (label, sw)) in items.iter().enumerate() {
         f = f.with_series(curve(
             label.clone(),
@@ -316,7 +426,7 @@ fn case_figure(doc: &Doc, name: &str, axis: &Axis) -> (String, Figure) {
     let text = format!(
         "[[fig:{id}]] shows case {name}{} at its loads. The speed-averaged RMS of x̄ is {}.{trend}",
         match (paper_fig, counterpart) {
-            (Some(k), _) => format!(" (the paper's Fig. {k})"),
+            (Some(k), _) => format!(" (paper Fig. {k})"),
             (None, Some(of)) => format!(", the published optimum of case {of},"),
             _ => String::new(),
         },

@@ -35,7 +35,7 @@ fn kind_marker(k: BifurcationKind) -> Marker {
 
 /// The RMS of every stable orbit of `frf` at `rpm`: on each segment of two stable points that
 /// spans it, linearly interpolated.
-fn stable_at(frf: &Frf, rpm: f64) -> Vec<f64> {
+pub(super) fn stable_at(frf: &Frf, rpm: f64) -> Vec<f64> {
     let mut out = vec![];
     for b in &frf.branches {
         for w in b.points.windows(2) {

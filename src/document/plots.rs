@@ -64,6 +64,23 @@ pub(super) fn rms_axis_to(top: f64) -> Axis {
     Axis::new("RMS of x̄ = DTE/b", "").range(0.0, top)
 }
 
+/// A logarithmic RMS axis over every positive value of `values`, with a third of a decade
+/// beyond each end: the axis of the paper's figure counterparts, where curves that differ by
+/// orders of magnitude must each take a visible share of the height. A fixed range, so the
+/// axis as drawn is the one the figure states.
+pub(super) fn log_rms_axis(values: impl IntoIterator<Item = f64>) -> Axis {
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    for v in values.into_iter().filter(|v| v.is_finite() && *v > 0.0) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    let (lo, hi) = if hi > 0.0 { (lo, hi) } else { (1e-3, 1.0) };
+    let margin = 10f64.powf(1.0 / 3.0);
+    Axis::new("RMS of x̄ = DTE/b (log scale)", "")
+        .log()
+        .range(lo / margin, hi * margin)
+}
+
 /// The speed axis, padded beyond the swept range so that the last tick label is not cut at
 /// the frame.
 pub(super) fn speed_axis() -> Axis {

@@ -10,7 +10,7 @@ use crate::tolerance::{BandZone, MonteCarloResult};
 
 use super::doc::{Doc, GREY, and_list, design_of, finite_points, mean, mean_rms, opt, sig};
 use super::plots::styled_line;
-use super::plots::{curve, rms_axis, speed_axis};
+use super::plots::{curve, log_rms_axis, rms_axis, speed_axis};
 
 pub(super) fn section(doc: &Doc) -> Option<Section> {
     let runs: Vec<(&CaseRun, &MonteCarloResult)> = doc
@@ -146,7 +146,24 @@ fn monte_carlo(
         .filter(|a| doc.sweep(&a.name, &mc.load).is_some());
     let id = doc.id(&["monte-carlo", name]);
     let ok = mc.samples - mc.failures.len();
-    let paper = doc.paper_has(name) && doc.paper_has(design);
+    // The paper's Fig. 7 is its case F (the optimum D with errors).
+    let paper = name == "F" && doc.paper_has(name) && doc.paper_has(design);
+    // The paper's Fig. 7 on a log axis over everything it draws, so that the design with and
+    // without errors (a few hundredths) and the unmodified case (tenths) all show.
+    let y = if paper {
+        let mut values: Vec<f64> = Vec::new();
+        for n in reference.iter().map(|a| a.name.as_str()).chain([design]) {
+            if let Some(sw) = doc.sweep(n, &mc.load) {
+                values.extend(finite_points(&sw.rpm, &sw.response.rms).iter().map(|p| p.1));
+            }
+        }
+        for q in [&mc.rms_p05, &mc.rms_median, &mc.rms_p95] {
+            values.extend(finite_points(&mc.rpm, q).iter().map(|p| p.1));
+        }
+        log_rms_axis(values)
+    } else {
+        axis.clone()
+    };
     let mut f = Figure::new(
         id.clone(),
         format!(
@@ -154,7 +171,7 @@ fn monte_carlo(
             doc.load_label(&mc.load)
         ),
         speed_axis(),
-        axis.clone(),
+        y,
     );
     let mut items = Vec::new();
     if let Some(a) = reference
@@ -202,12 +219,20 @@ fn monte_carlo(
             .map(|p| p.1),
     );
     items.push((format!("{name} (median)"), median_mean));
-    f = f.caption(format!(
-        "RMS of x̄ = DTE/b against pinion speed{}: the unmodified case, the design of case {name} \
-         without errors (case {design}), and the median and 5–95 % range over {ok} Monte-Carlo \
-         samples of its profile with random errors inside the k-chart.",
-        if paper { " (the paper's Fig. 7)" } else { "" }
-    ));
+    f = f.caption(if paper {
+        format!(
+            "Paper Fig. 7: case {design} without errors against case {name}, its profile with \
+             random errors inside the k-chart (median and 5–95 % range over {ok} samples), and \
+             the unmodified case — compare where the median lies (the paper has it above \
+             {design}, below the unmodified case). Logarithmic RMS axis."
+        )
+    } else {
+        format!(
+            "RMS of x̄ = DTE/b against pinion speed: the unmodified case, the design of case \
+             {name} without errors (case {design}), and the median and 5–95 % range over {ok} \
+             Monte-Carlo samples of its profile with random errors inside the k-chart."
+        )
+    });
     let averages: Vec<String> = items
         .iter()
         .map(|(n, m)| format!("{n} {}", opt(*m, 3)))
@@ -216,7 +241,7 @@ fn monte_carlo(
         "[[fig:{id}]] shows the effect of the errors on case {name} at {}{}. Averaged over the \
          speeds the RMS of x̄ is {}.",
         doc.load_label(&mc.load),
-        if paper { " (the paper's Fig. 7)" } else { "" },
+        if paper { " (paper Fig. 7)" } else { "" },
         and_list(&averages)
     );
     if let Some(p) = mc.probability_below_case_a {

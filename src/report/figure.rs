@@ -316,6 +316,25 @@ impl Axis {
         self
     }
 
+    /// The share of a fixed-range axis, as drawn (on its scale), that `values` span, clipped to
+    /// the range; `None` for a fitted axis or no values. Readable-at-a-glance checks use it:
+    /// a curve that spans a few pixels of its plot cannot be read.
+    pub fn share_of(&self, values: impl IntoIterator<Item = f64>) -> Option<f64> {
+        let (lo, hi) = self.range?;
+        let at = |v: f64| match self.scale {
+            Scale::Log => v.clamp(lo, hi).log10(),
+            Scale::Linear => v.clamp(lo, hi),
+        };
+        let (a, b) = values
+            .into_iter()
+            .filter(|v| v.is_finite())
+            .map(at)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            });
+        (a <= b).then(|| (b - a) / (at(hi) - at(lo)))
+    }
+
     /// The axis title as printed: "label (unit)", or the label alone when dimensionless.
     pub fn title(&self) -> String {
         if self.unit.is_empty() {
