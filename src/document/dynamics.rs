@@ -122,18 +122,19 @@ fn nonlinearity_note(label: &str, b: &Branch) -> String {
     )
 }
 
-pub(super) fn section(doc: &Doc) -> Option<Section> {
-    let has_sweep = doc
-        .cases()
-        .any(|c| c.result.loads.iter().any(|l| l.sweep.is_some()));
-    if !has_sweep {
-        return None;
-    }
+/// Whether any case has a perturbed-start sweep.
+fn has_sweeps(doc: &Doc) -> bool {
+    doc.cases()
+        .any(|c| c.result.loads.iter().any(|l| l.sweep.is_some()))
+}
+
+/// The model and the sweep, said once for every dynamic figure.
+fn model_text(doc: &Doc) -> String {
     let sw = &doc.study.dynamics.sweep;
     let b_mm = 0.5 * doc.results.geometry.pair.backlash_loa_mm;
     let start = match sw.initial {
         Initial::Perturbed { x_bar, v_bar } => format!(
-            "from x̄ = {x_bar}, x̄' = {v_bar} at τ = 0{} (the perturbed start of section 4.1)",
+            "from x̄ = {x_bar}, x̄' = {v_bar} at τ = 0{} (the perturbed start of paper section 4.1)",
             if x_bar == 0.0 && v_bar == 0.0 {
                 ", at rest in the middle of the backlash and released under load"
             } else {
@@ -142,16 +143,17 @@ pub(super) fn section(doc: &Doc) -> Option<Section> {
         ),
         Initial::Continuation => "by continuation from the previous speed".into(),
     };
-    let mut s = Section::new("Dynamic response").text(format!(
+    format!(
         "The dynamic transmission error x(t) (eq. 4) follows from the single-degree-of-freedom \
          model of eq. (1): the equivalent mass m_e (eq. 2, {} kg), the mesh stiffness k(t) of \
-         section 3 (eqs. 6, 8), the backside stiffness k_bs(t) (eq. 9) and the smoothed backlash \
-         functions f₁, f₂ (eq. 5, λ = {} 1/m), in the dimensionless form of eqs. (10)–(11) with \
-         ζ = {}. At each of {} speeds from {} to {} rpm it is integrated by {} {start} until \
-         the state at mesh phase 0 repeats (a periodic orbit on the Poincaré section), and the \
-         RMS of x̄ − mean(x̄) over the recorded periods is plotted. x̄ = x/b is dimensionless: the \
-         DTE divided by half the backlash, b = {} mm; x̄ = 1 is the contact threshold of the \
-         drive flanks, x̄ = −1 that of the back flanks.",
+         the STE section (eqs. 6, 8), the backside stiffness k_bs(t) (eq. 9) and the smoothed \
+         backlash functions f₁, f₂ (eq. 5, λ = {} 1/m), in the dimensionless form of eqs. \
+         (10)–(11) with ζ = {}. At each of {} speeds from {} to {} rpm it is integrated by {} \
+         {start} until the state at mesh phase 0 repeats (a periodic orbit on the Poincaré \
+         section), and the RMS of x̄ − mean(x̄) over the recorded periods is plotted. x̄ = x/b is \
+         dimensionless: the DTE divided by half the backlash, b = {} mm; x̄ = 1 is the contact \
+         threshold of the drive flanks, x̄ = −1 that of the back flanks. Every dynamic figure \
+         of this report plots this quantity against the pinion speed.",
         sig(doc.results.geometry.pair.equivalent_mass_kg, 4),
         sig(doc.study.dynamics.lambda, 2),
         sig(doc.study.dynamics.damping_ratio, 2),
@@ -160,22 +162,94 @@ pub(super) fn section(doc: &Doc) -> Option<Section> {
         sig(sw.rpm_max, 5),
         super::doc::serde_name(&sw.method).to_uppercase(),
         sig(b_mm, 4)
-    ));
-    let axis = rms_axis(doc);
-    if let Some((text, fig)) = comparison_figure(doc, &axis) {
+    )
+}
+
+/// The dynamic response at the nominal load: the model, then the paper's Fig. 3 (A, B, C)
+/// or, for another study, its cases side by side.
+pub(super) fn section(doc: &Doc) -> Option<Section> {
+    if !has_sweeps(doc) {
+        return None;
+    }
+    let is_paper = FIG3_CASES.iter().filter(|c| doc.paper_has(c)).count() >= 2;
+    let mut s = Section::new(if is_paper {
+        "Dynamic response of the static optima (paper Fig. 3)"
+    } else {
+        "Dynamic response"
+    })
+    .text(model_text(doc));
+    if let Some((text, fig)) = comparison_figure(doc, &rms_axis(doc)) {
         s = s.text(text).figure(fig);
     }
+    Some(s)
+}
+
+/// The cases whose load figure is one of the paper's (D: Fig. 4, E: Fig. 5), with the cases
+/// that hold their published optima.
+fn paper_load_cases<'a>(doc: &Doc<'a>) -> Vec<(&'a str, u32)> {
+    doc.cases()
+        .filter_map(|c| {
+            paper_figure_of(&c.name)
+                .filter(|_| doc.paper_has(&c.name))
+                .map(|k| (c.name.as_str(), k))
+        })
+        .collect()
+}
+
+fn sweeps_of(doc: &Doc, name: &str) -> usize {
+    doc.result(name)
+        .map_or(0, |r| r.loads.iter().filter(|l| l.sweep.is_some()).count())
+}
+
+/// Case `name` at its loads as the paper's Fig. `k`, and the case holding its published
+/// optimum beside it.
+pub(super) fn paper_load_section(doc: &Doc, name: &str) -> Option<Section> {
+    let k = paper_load_cases(doc)
+        .into_iter()
+        .find(|(n, _)| *n == name)?
+        .1;
+    if sweeps_of(doc, name) < 2 {
+        return None;
+    }
+    let title = doc
+        .result(name)
+        .map_or(String::new(), |r| lower_first(&r.title));
+    let axis = rms_axis(doc);
+    let (text, fig) = case_figure(doc, name, &axis);
+    let mut s = Section::new(format!("Case {name}: {title} (paper Fig. {k})"))
+        .text(text)
+        .figure(fig);
+    if let Some(holder) = doc.paper_optimum(name)
+        && sweeps_of(doc, holder) >= 2
+    {
+        let (text, fig) = case_figure(doc, holder, &axis);
+        s = s.text(text).figure(fig);
+    }
+    Some(s)
+}
+
+/// Beyond the paper: the load figures of the other cases, the frequency responses of the cases
+/// that have one (with their bifurcation tables), the up/down continuations and the
+/// worst-stable comparison.
+pub(super) fn beyond_section(doc: &Doc) -> Option<Section> {
+    if !has_sweeps(doc) {
+        return None;
+    }
+    let axis = rms_axis(doc);
+    let in_paper: Vec<&str> = paper_load_cases(doc)
+        .into_iter()
+        .flat_map(|(n, _)| [Some(n), doc.paper_optimum(n)])
+        .flatten()
+        .collect();
+    let mut s = Section::new("Frequency responses and other cases at their loads");
     for c in doc.cases() {
         // A case with another's profile repeats its sweeps.
         if doc.same_profile_as(&c.name).is_some() {
             continue;
         }
-        let n_sweeps = c.result.loads.iter().filter(|l| l.sweep.is_some()).count();
-        let paper_fig = paper_figure_of(&c.name).filter(|_| doc.paper_has(&c.name));
         let has_frf = super::frf::has_frf(doc, &c.name);
-        // The paper's Figs. 4 and 5 always; other cases' load figures only where no frequency
-        // response draws their branches instead.
-        if n_sweeps >= 2 && (paper_fig.is_some() || !has_frf) {
+        // A frequency response draws the branches of its case instead of the load figure.
+        if sweeps_of(doc, &c.name) >= 2 && !has_frf && !in_paper.contains(&c.name.as_str()) {
             let (text, fig) = case_figure(doc, &c.name, &axis);
             s = s.text(text).figure(fig);
         }
@@ -192,7 +266,8 @@ pub(super) fn section(doc: &Doc) -> Option<Section> {
             }
         }
     }
-    Some(super::frf::worst_stable_comparison(doc, s))
+    let s = super::frf::worst_stable_comparison(doc, s);
+    (!s.is_empty()).then_some(s)
 }
 
 /// The paper's Fig. 3 (A, B, C at the nominal load) when the study has those cases, else every

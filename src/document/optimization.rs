@@ -50,7 +50,12 @@ pub(super) fn section(doc: &Doc) -> Option<Section> {
         .values()
         .map(|o| format!("{} ({})", o.name, o.title))
         .collect();
-    let mut s = Section::new("Optimization").text(format!(
+    let mut s = Section::new(if doc.paper_has("D") {
+        "Optimal profile modifications (paper Table 4)"
+    } else {
+        "Optimization"
+    })
+    .text(format!(
         "A design is the linear tip and root relief of both gears (section 3 of the paper): per \
          gear the roll angle where the tip relief starts and its magnitude at the tip, the roll \
          angle where the root relief starts and its magnitude at the fixed end angle, 8 \
@@ -72,6 +77,23 @@ pub(super) fn section(doc: &Doc) -> Option<Section> {
     ));
     let (t4, t4_text) = table4(doc, &cases);
     s = s.text(t4_text).table(t4).table(objectives_table(doc));
+    let wins = winners(doc, &cases);
+    if !wins.is_empty() {
+        s = s.text(wins);
+    }
+    for (gear, which) in [(0usize, "pinion"), (1, "gear")] {
+        let id = doc.id(&["relief", which]);
+        s = s.figure(relief_figure(doc, &id, gear, which, &cases));
+    }
+    Some(s)
+}
+
+/// Appendix: how the best objective of each optimizer improves with the evaluations.
+pub(super) fn convergence_section(doc: &Doc) -> Option<Section> {
+    let cases = optimized(doc);
+    if cases.is_empty() {
+        return None;
+    }
     let mut better = Vec::new();
     let mut refs = Vec::new();
     let mut figures = Vec::new();
@@ -82,7 +104,7 @@ pub(super) fn section(doc: &Doc) -> Option<Section> {
         better.extend(text);
         figures.push(fig);
     }
-    s = s.text(format!(
+    let mut s = Section::new("Convergence of the optimizers").text(format!(
         "{} show how the best objective found improves with the evaluations. {}",
         and_list(&refs),
         better.join(" ")
@@ -90,22 +112,15 @@ pub(super) fn section(doc: &Doc) -> Option<Section> {
     for f in figures {
         s = s.figure(f);
     }
-    let wins = winners(doc, &cases);
-    if !wins.is_empty() {
-        s = s.text(wins);
-    }
-    for (gear, which) in [(0usize, "pinion"), (1, "gear")] {
-        let id = doc.id(&["relief", which]);
-        s = s.figure(relief_figure(doc, &id, gear, which, &cases));
-    }
-    Some(benchmark(doc, s))
+    Some(s)
 }
 
-/// The optimizer benchmark: one seed per case above says little; many seeds and a test do.
-fn benchmark(doc: &Doc, mut s: Section) -> Section {
+/// The optimizer benchmark: one seed per case says little; many seeds and a test do.
+pub(super) fn benchmark_section(doc: &Doc) -> Option<Section> {
     if doc.run.benchmark.is_empty() {
-        return s;
+        return None;
     }
+    let mut s = Section::new("Optimizers over many seeds");
     let b = super::benchmark::document(doc.study, &doc.run.benchmark);
     for id in b
         .tables
@@ -139,7 +154,7 @@ fn benchmark(doc: &Doc, mut s: Section) -> Section {
     for f in b.figures {
         s = s.figure(f);
     }
-    s
+    Some(s)
 }
 
 /// Table 4: the optimal modifications beside the published ones, with the sentences on them.

@@ -22,6 +22,19 @@ pub(super) fn part(doc: &Doc, mut s: Section, runs: &[(&CaseRun, &MonteCarloResu
     s
 }
 
+/// Whether the Monte-Carlo case `case` is of a design optimized for a robust objective (a
+/// quantile over tolerance samples).
+pub(super) fn is_robust(doc: &Doc, case: &CaseRun) -> bool {
+    match doc.study.case(design_of(doc, case)).map(|c| &c.profile) {
+        Some(CaseProfile::Optimize { objective, .. }) => doc
+            .study
+            .objectives
+            .get(objective)
+            .is_some_and(|o| o.quantile.is_some()),
+        _ => false,
+    }
+}
+
 /// A robust design's Monte-Carlo beside the nominal optimum's of the same measure.
 struct RobustPair<'a> {
     /// The robust objective (its quantile over tolerance samples).

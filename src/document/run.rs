@@ -74,7 +74,7 @@ pub(super) fn section(doc: &Doc) -> Section {
     let m = doc.manifest;
     let study = doc.study;
     let revision = m.git_revision.as_deref().unwrap_or("unknown");
-    let mut s = Section::new("Study and reproducibility").text(format!(
+    let mut s = Section::new("Study, settings and provenance").text(format!(
         "This report was computed by spurlab {} (revision {revision}) from the study file {} \
          (BLAKE3 {}…), seed {}, on {} threads in {} s of wall time; [[tab:timings]] gives the \
          time of each stage. Every number shown here is in results.json beside this report and \

@@ -122,7 +122,7 @@ pub(super) fn section(doc: &Doc) -> Option<Section> {
             s = s.text(section.0).figure(section.1);
         }
     }
-    Some(super::ste_models::part(doc, s.table(table(doc))))
+    Some(s.table(table(doc)))
 }
 
 /// Which cases are not drawn because they repeat another case's profile.

@@ -20,7 +20,11 @@ pub(super) fn section(doc: &Doc) -> Option<Section> {
     if runs.is_empty() {
         return None;
     }
-    let mut s = Section::new("Manufacturing tolerances");
+    let mut s = Section::new(if doc.paper_has("F") {
+        "Manufacturing errors (paper Fig. 7)"
+    } else {
+        "Manufacturing tolerances"
+    });
     if let Some(t) = &doc.study.tolerance {
         s = s.text(format!(
             "Profile modifications of tens of µm are of the size of the manufacturing tolerances \
@@ -44,10 +48,31 @@ pub(super) fn section(doc: &Doc) -> Option<Section> {
         ));
     }
     let axis = rms_axis(doc);
-    for &(case, mc) in &runs {
+    for &(case, mc) in runs
+        .iter()
+        .filter(|(c, _)| !super::robust::is_robust(doc, c))
+    {
         s = monte_carlo(doc, s, case, mc, &axis);
     }
-    Some(super::robust::part(doc, s, &runs))
+    Some(s)
+}
+
+/// Beyond the paper: the Monte-Carlo of each robust design, beside the nominal optimum's.
+pub(super) fn robust_section(doc: &Doc) -> Option<Section> {
+    let runs: Vec<(&CaseRun, &MonteCarloResult)> = doc
+        .cases()
+        .filter_map(|c| c.result.monte_carlo.as_ref().map(|m| (c, m)))
+        .collect();
+    let axis = rms_axis(doc);
+    let mut s = Section::new("A design robust to manufacturing errors");
+    for &(case, mc) in runs
+        .iter()
+        .filter(|(c, _)| super::robust::is_robust(doc, c))
+    {
+        s = monte_carlo(doc, s, case, mc, &axis);
+    }
+    let s = super::robust::part(doc, s, &runs);
+    (!s.is_empty()).then_some(s)
 }
 
 /// Where the Monte-Carlo median lies against the design without errors and the unmodified

@@ -7,10 +7,20 @@
 //! that templates see.
 //!
 //! Cross references: `[[fig:ID]]` in a paragraph or caption becomes "Fig. N", `[[tab:ID]]`
-//! becomes "Table N"; an unknown id is an error, never a dangling "Fig. ?".
+//! becomes "Table N", each a link: the resolved text marks it as [`REF_START`] anchor
+//! [`REF_MID`] label [`REF_END`], which the templates' `refs` filters turn into an HTML or
+//! Markdown link. An unknown id is an error, never a dangling "Fig. ?".
 
 use super::figure::Figure;
 use serde::Serialize;
+
+/// Opens a resolved cross reference in view text: anchor, [`REF_MID`], label, [`REF_END`].
+/// Private-use characters, which no report text contains.
+pub const REF_START: char = '\u{E000}';
+/// Separates a resolved reference's anchor from its label.
+pub const REF_MID: char = '\u{E001}';
+/// Closes a resolved cross reference.
+pub const REF_END: char = '\u{E002}';
 
 /// One fact of the run shown at the top of the report ("Seed" → "42").
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
@@ -108,22 +118,61 @@ pub enum Block {
     Table(Table),
 }
 
+/// The part of the report a section belongs to: the parts follow one another in this order,
+/// each but the first under its own heading.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Default, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Part {
+    /// The main text: what the report reproduces (numbered 1, 2, …).
+    #[default]
+    Main,
+    /// What goes beyond the source, marked as such (numbered on from the main text).
+    Beyond,
+    /// Appendices: the machinery (lettered A, B, …).
+    Appendix,
+}
+
+impl Part {
+    /// The heading above the part's first section; empty for the main text.
+    pub fn heading(self) -> &'static str {
+        match self {
+            Part::Main => "",
+            Part::Beyond => "Beyond the paper",
+            Part::Appendix => "Appendices",
+        }
+    }
+}
+
 /// A numbered section.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Section {
     /// Heading.
     pub title: String,
+    /// The part it belongs to.
+    pub part: Part,
     /// Content in reading order.
     pub blocks: Vec<Block>,
 }
 
 impl Section {
-    /// An empty section.
+    /// An empty section of the main text.
     pub fn new(title: impl Into<String>) -> Self {
         Section {
             title: title.into(),
+            part: Part::Main,
             blocks: Vec::new(),
         }
+    }
+
+    /// Puts the section in `part`.
+    pub fn in_part(mut self, part: Part) -> Self {
+        self.part = part;
+        self
+    }
+
+    /// Whether the section has any content.
+    pub fn is_empty(&self) -> bool {
+        self.blocks.is_empty()
     }
 
     /// Appends a paragraph.
@@ -192,6 +241,8 @@ pub struct TableView {
     pub anchor: String,
     /// Caption with cross references resolved.
     pub caption: String,
+    /// The caption's first sentence in plain text, for lists of tables.
+    pub short: String,
     /// Column titles.
     pub header: Vec<String>,
     /// Rows of cells.
@@ -221,10 +272,15 @@ pub enum BlockView {
 /// A section as templates see it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SectionView {
-    /// Section number, from 1.
-    pub number: usize,
+    /// Section number: 1, 2, … in the main text and beyond it, A, B, … in the appendices.
+    pub number: String,
     /// HTML anchor, `sec-<number>`.
     pub anchor: String,
+    /// Its part: `main`, `beyond` or `appendix`.
+    pub part: Part,
+    /// The part's heading when this section opens a part ("Beyond the paper",
+    /// "Appendices"), else empty.
+    pub part_heading: String,
     /// Heading.
     pub title: String,
     /// Content in reading order.

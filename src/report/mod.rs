@@ -38,8 +38,8 @@ mod render;
 mod svg;
 
 pub use context::{
-    Block, BlockView, FigureView, MetaItem, ReportContext, ReportView, Section, SectionView, Table,
-    TableView, format_sig,
+    Block, BlockView, FigureView, MetaItem, Part, ReportContext, ReportView, Section, SectionView,
+    Table, TableView, format_sig,
 };
 pub use diff::{
     Archive, Change, Comparison, CsvFigure, CsvKind, CsvSeries, Diff, DiffError, Difference,

@@ -11,7 +11,8 @@
 //! automatically; inline SVG goes through `|safe`.
 
 use super::context::{
-    Block, BlockView, FigureView, ReportContext, ReportView, SectionView, Table, TableView,
+    Block, BlockView, FigureView, Part, REF_END, REF_MID, REF_START, ReportContext, ReportView,
+    SectionView, Table, TableView,
 };
 use super::figure::FigureError;
 use super::output::{OutputError, write_atomically};
@@ -138,6 +139,8 @@ impl Templates {
                 .expect("the default delimiters are valid"),
         );
         env.add_filter("md_text", md_text);
+        env.add_filter("refs_html", refs_html);
+        env.add_filter("refs_md", refs_md);
         env.add_filter("md_cell", md_cell);
         Templates { env, folder }
     }
@@ -174,6 +177,51 @@ fn template_error(name: &str, e: &minijinja::Error) -> RenderError {
         name: name.to_string(),
         message,
     }
+}
+
+/// HTML-escapes view text as minijinja does and turns its resolved cross references into
+/// links: `<a href="#fig-dte">Fig. 3</a>`.
+fn refs_html(value: String) -> Value {
+    let mut out = String::with_capacity(value.len());
+    for c in value.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#x27;"),
+            '/' => out.push_str("&#x2f;"),
+            REF_START => out.push_str("<a class=\"ref\" href=\"#"),
+            REF_MID => out.push_str("\">"),
+            REF_END => out.push_str("</a>"),
+            c => out.push(c),
+        }
+    }
+    Value::from_safe_string(out)
+}
+
+/// Turns the resolved cross references of (already escaped) Markdown text into links:
+/// `[Fig. 3](#fig-dte)`.
+fn refs_md(value: String) -> String {
+    let mut out = String::with_capacity(value.len());
+    let mut anchor = String::new();
+    let mut in_anchor = false;
+    for c in value.chars() {
+        match c {
+            REF_START => {
+                in_anchor = true;
+                anchor.clear();
+                out.push('[');
+            }
+            REF_MID => in_anchor = false,
+            REF_END => out.push_str(&format!("](#{anchor})")),
+            // md_text escaped the anchor's underscores; an anchor is an id, unescaped.
+            '\\' if in_anchor => {}
+            c if in_anchor => anchor.push(c),
+            c => out.push(c),
+        }
+    }
+    out
 }
 
 /// Escapes plain text for Markdown: characters that would start emphasis, code, links or
@@ -322,8 +370,12 @@ fn resolve_refs(
         };
         let reference = &after[..end];
         let resolved = match reference.split_once(':') {
-            Some(("fig", id)) => figs.get(id).map(|n| format!("Fig. {n}")),
-            Some(("tab", id)) => tabs.get(id).map(|n| format!("Table {n}")),
+            Some(("fig", id)) => figs
+                .get(id)
+                .map(|n| format!("{REF_START}fig-{id}{REF_MID}Fig. {n}{REF_END}")),
+            Some(("tab", id)) => tabs
+                .get(id)
+                .map(|n| format!("{REF_START}tab-{id}{REF_MID}Table {n}{REF_END}")),
             _ => None,
         };
         match resolved {
@@ -358,6 +410,7 @@ fn table_view(
     number: usize,
     caption: String,
     note: String,
+    rows: Vec<Vec<String>>,
 ) -> Result<TableView, RenderError> {
     if !id_is_safe(&t.id) {
         return Err(RenderError::BadTableId { id: t.id.clone() });
@@ -391,12 +444,45 @@ fn table_view(
         number,
         id: t.id.clone(),
         anchor: format!("tab-{}", t.id),
+        short: first_sentence(&plain(&caption)),
         caption,
         header: t.header.clone(),
-        rows: t.rows.clone(),
+        rows,
         numeric,
         note,
     })
+}
+
+/// View text with each resolved reference reduced to its label ("Fig. 3").
+fn plain(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut in_anchor = false;
+    for c in text.chars() {
+        match c {
+            REF_START => in_anchor = true,
+            REF_MID => in_anchor = false,
+            REF_END => {}
+            c if !in_anchor => out.push(c),
+            _ => {}
+        }
+    }
+    out
+}
+
+/// Text up to its first full stop that ends a sentence (followed by a space and a capital,
+/// not after an abbreviation such as "Fig." or "eq."), or all of it; without the stop.
+fn first_sentence(text: &str) -> String {
+    let end = text
+        .match_indices(". ")
+        .map(|(i, _)| i)
+        .find(|&i| {
+            let word = text[..i].rsplit([' ', '(']).next().unwrap_or("");
+            let next = text[i + 2..].chars().next();
+            !matches!(word, "Fig" | "Figs" | "eq" | "eqs" | "No" | "e.g" | "i.e")
+                && next.is_some_and(char::is_uppercase)
+        })
+        .unwrap_or(text.len());
+    text[..end].trim_end_matches('.').to_string()
 }
 
 /// Numbers, draws and resolves `ctx` into the view templates see, plus the figure files.
@@ -432,6 +518,7 @@ pub fn build_view(ctx: &ReportContext) -> Result<(ReportView, Vec<OutputFile>), 
     let mut all_figures = Vec::new();
     let mut all_tables = Vec::new();
     let mut sections = Vec::new();
+    let (mut numbered, mut appendix) = (0usize, 0usize);
     for (si, s) in ctx.sections.iter().enumerate() {
         let mut blocks = Vec::new();
         let mut paragraph = 0;
@@ -473,15 +560,37 @@ pub fn build_view(ctx: &ReportContext) -> Result<(ReportView, Vec<OutputFile>), 
                     let place = || format!("table {}", t.id);
                     let caption = resolve_refs(&t.caption, &figs, &tabs, &place)?;
                     let note = resolve_refs(&t.note, &figs, &tabs, &place)?;
-                    let view = table_view(t, tabs[&t.id], caption, note)?;
+                    let rows = t
+                        .rows
+                        .iter()
+                        .map(|r| {
+                            r.iter()
+                                .map(|c| resolve_refs(c, &figs, &tabs, &place))
+                                .collect::<Result<Vec<_>, _>>()
+                        })
+                        .collect::<Result<Vec<_>, _>>()?;
+                    let view = table_view(t, tabs[&t.id], caption, note, rows)?;
                     all_tables.push(view.clone());
                     blocks.push(BlockView::Table(view));
                 }
             }
         }
+        let number = match s.part {
+            Part::Appendix => {
+                appendix += 1;
+                char::from(b'A' + ((appendix - 1) % 26) as u8).to_string()
+            }
+            _ => {
+                numbered += 1;
+                numbered.to_string()
+            }
+        };
+        let opens = ctx.sections[..si].iter().all(|p| p.part != s.part);
         sections.push(SectionView {
-            number: si + 1,
-            anchor: format!("sec-{}", si + 1),
+            anchor: format!("sec-{number}"),
+            number,
+            part: s.part,
+            part_heading: if opens { s.part.heading() } else { "" }.to_string(),
             title: s.title.clone(),
             blocks,
         });
