@@ -5,6 +5,8 @@
 mod any_pair;
 /// Bad study files: the message names the field, exit status 2, no panic.
 mod bad_input;
+/// The quick study's report and a diff page in headless Chromium: print layout and page count.
+mod browser;
 /// The STE of the paper's pair under mesh refinement.
 mod convergence;
 /// `spurlab diff` and `spurlab reproduce` on the committed archives and the quick study: the

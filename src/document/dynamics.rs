@@ -214,15 +214,14 @@ pub(super) fn paper_load_section(doc: &Doc, name: &str) -> Option<Section> {
     let title = doc
         .result(name)
         .map_or(String::new(), |r| lower_first(&r.title));
-    let axis = rms_axis(doc);
-    let (text, fig) = case_figure(doc, name, &axis);
+    let (text, fig) = case_figure(doc, name);
     let mut s = Section::new(format!("Case {name}: {title} (paper Fig. {k})"))
         .text(text)
         .figure(fig);
     if let Some(holder) = doc.paper_optimum(name)
         && sweeps_of(doc, holder) >= 2
     {
-        let (text, fig) = case_figure(doc, holder, &axis);
+        let (text, fig) = case_figure(doc, holder);
         s = s.text(text).figure(fig);
     }
     Some(s)
@@ -235,7 +234,6 @@ pub(super) fn beyond_section(doc: &Doc) -> Option<Section> {
     if !has_sweeps(doc) {
         return None;
     }
-    let axis = rms_axis(doc);
     let in_paper: Vec<&str> = paper_load_cases(doc)
         .into_iter()
         .flat_map(|(n, _)| [Some(n), doc.paper_optimum(n)])
@@ -250,7 +248,7 @@ pub(super) fn beyond_section(doc: &Doc) -> Option<Section> {
         let has_frf = super::frf::has_frf(doc, &c.name);
         // A frequency response draws the branches of its case instead of the load figure.
         if sweeps_of(doc, &c.name) >= 2 && !has_frf && !in_paper.contains(&c.name.as_str()) {
-            let (text, fig) = case_figure(doc, &c.name, &axis);
+            let (text, fig) = case_figure(doc, &c.name);
             s = s.text(text).figure(fig);
         }
         if has_frf {
@@ -400,7 +398,7 @@ fn comparison_figure(doc: &Doc, axis: &Axis) -> Option<(String, Figure)> {
 }
 
 /// Case `name` at each of its loads with a sweep: the paper's Figs. 4 and 5 for D and E.
-fn case_figure(doc: &Doc, name: &str, axis: &Axis) -> (String, Figure) {
+fn case_figure(doc: &Doc, name: &str) -> (String, Figure) {
     let r = doc.result(name).expect("a case that ran");
     let items: Vec<(String, &Sweep)> = r
         .loads
@@ -421,11 +419,9 @@ fn case_figure(doc: &Doc, name: &str, axis: &Axis) -> (String, Figure) {
     } else {
         Vec::new()
     };
-    let y = if paper_fig.is_some() {
-        paper_axis(&items, &bands)
-    } else {
-        axis.clone()
-    };
+    // A log axis for every case at its loads: an optimum's response at its quietest load is
+    // orders of magnitude below the others.
+    let y = paper_axis(&items, &bands);
     let caption = match paper_fig {
         Some(k) => format!(
             "Paper Fig. {k}: case {name} ({}) at its {} loads — compare the order of the loads \
@@ -438,7 +434,7 @@ fn case_figure(doc: &Doc, name: &str, axis: &Axis) -> (String, Figure) {
             failures_note(&items)
         ),
         None => format!(
-            "Case {name} ({}) at each load, perturbed start. {}{}",
+            "Case {name} ({}) at each load, perturbed start; logarithmic RMS axis. {}{}",
             lower_first(&r.title),
             resonance_note(&items),
             failures_note(&items)

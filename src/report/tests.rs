@@ -338,11 +338,22 @@ fn report_holds_every_figure_inline_and_every_table_and_md_links_exist() {
     // Numbering in order of appearance, cross references resolved, text escaped.
     assert!(html.contains("<span class=\"label\">Figure 1.</span> Pinion tooth"));
     assert!(html.contains("<span class=\"label\">Figure 6.</span> Optimizer convergence"));
-    assert!(html.contains("the tooth and mesh in Fig. 1."));
-    assert!(html.contains("Fig. 4 &amp; Fig. 5 &lt;b&gt;not bold&lt;&#x2f;b&gt;"));
+    // Every reference is a link to its anchor.
+    assert!(
+        html.contains(
+            "the tooth and mesh in <a class=\"ref\" href=\"#fig-tooth-mesh\">Fig. 1</a>."
+        )
+    );
     assert!(html.contains(
-        "<span class=\"label\">Table 2.</span> STE per case at nominal load; harmonics in Fig. 2."
+        "<a class=\"ref\" href=\"#fig-dte-abc\">Fig. 4</a> &amp; \
+         <a class=\"ref\" href=\"#fig-mc-band\">Fig. 5</a> &lt;b&gt;not bold&lt;&#x2f;b&gt;"
     ));
+    assert!(html.contains(
+        "<span class=\"label\">Table 2.</span> STE per case at nominal load; harmonics in \
+         <a class=\"ref\" href=\"#fig-k-harmonics\">Fig. 2</a>."
+    ));
+    // The list of figures and tables links each.
+    assert!(html.contains("<li value=\"1\"><a href=\"#fig-tooth-mesh\">"));
     for cell in [
         "Contact ratio",
         "1.482",
@@ -366,11 +377,20 @@ fn report_holds_every_figure_inline_and_every_table_and_md_links_exist() {
 
     let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
     let links = md_links(&md);
-    assert_eq!(links.len(), 2 * figure_ids.len(), "{links:?}");
-    for link in links {
+    let (anchors, files): (Vec<String>, Vec<String>) =
+        links.into_iter().partition(|l| l.starts_with('#'));
+    assert_eq!(files.len(), 2 * figure_ids.len(), "{files:?}");
+    for link in files {
         assert!(
             dir.join(&link).is_file(),
             "report.md links to missing {link}"
+        );
+    }
+    // Cross references link to the anchors of figures and tables that exist.
+    for a in anchors {
+        assert!(
+            html.contains(&format!("id=\"{}\"", &a[1..])),
+            "no anchor {a}"
         );
     }
     assert!(
@@ -382,7 +402,7 @@ fn report_holds_every_figure_inline_and_every_table_and_md_links_exist() {
         "alignment row:\n{md}"
     );
     assert!(
-        md.contains("Fig. 4 & Fig. 5 \\<b\\>not bold\\</b\\>."),
+        md.contains("[Fig. 4](#fig-dte-abc) & [Fig. 5](#fig-mc-band) \\<b\\>not bold\\</b\\>."),
         "text escaped in Markdown"
     );
     std::fs::remove_dir_all(&parent).unwrap();
