@@ -16,6 +16,8 @@
 
 use std::collections::BTreeMap;
 
+use rayon::prelude::*;
+
 use crate::error::{Error, Result};
 use crate::fe::ComplianceCache;
 use crate::gear::Relief;
@@ -287,18 +289,28 @@ fn evaluate_objectives(
         format!("objectives {}", case.name),
         study.objectives.len() as u64,
     );
+    // In parallel: one objective may cost a frequency response per load while another costs
+    // microseconds. Collected in the map's order, the first failure in that order reported.
+    let values: Vec<(&String, std::result::Result<f64, String>)> = study
+        .objectives
+        .par_iter()
+        .map(|(name, objective)| {
+            let value = engine.objective(objective, relief);
+            stage.inc(1);
+            (name, value)
+        })
+        .collect();
+    stage.finish();
     let mut out = BTreeMap::new();
-    for (name, objective) in &study.objectives {
-        let value = engine.objective(objective, relief).map_err(|e| {
+    for (name, value) in values {
+        let value = value.map_err(|e| {
             stage_error(
                 "objectives",
                 format!("case {}, objective {name}: {e}", case.name),
             )
         })?;
         out.insert(name.clone(), value);
-        stage.inc(1);
     }
-    stage.finish();
     Ok(out)
 }
 
@@ -315,72 +327,90 @@ fn analyse_loads(
         format!("STE and sweeps {}", case.name),
         case.loads.len() as u64,
     );
-    let mut out = Vec::new();
-    for &i in &case.loads {
-        let load = &study.loads[i];
-        let ste = engine.ste(relief, load.torque).map_err(|e| {
-            stage_error(
-                "contact",
-                format!("case {}, load {}: {e}", case.name, load.name),
-            )
-        })?;
-        let sweep = if case.sweep {
-            Some(engine.sweep(&ste, &study.dynamics.sweep).map_err(|e| {
-                stage_error(
-                    "dynamics",
-                    format!("case {}, load {}: {e}", case.name, load.name),
-                )
-            })?)
-        } else {
-            None
-        };
-        let continuation = if case.continuation {
-            let settings = crate::dynamics::SweepSettings {
-                initial: crate::dynamics::Initial::Continuation,
-                ..study.dynamics.sweep
-            };
-            Some(engine.sweep(&ste, &settings).map_err(|e| {
-                stage_error(
-                    "dynamics",
-                    format!("case {}, load {} (continuation): {e}", case.name, load.name),
-                )
-            })?)
-        } else {
-            None
-        };
-        let reference_ste = reference
-            .map(|r| {
-                r.ste(relief, load.torque).map(|ste| ReferenceSte {
-                    compliance: study.ste.reference.map(|s| s.model).unwrap_or_default(),
-                    ste,
-                })
-            })
-            .transpose()
-            .map_err(|e| {
-                stage_error(
-                    "contact",
-                    format!(
-                        "case {}, load {} (reference compliance): {e}",
-                        case.name, load.name
-                    ),
-                )
-            })?;
-        out.push(LoadResult {
-            name: load.name.clone(),
-            torque_nm: load.torque,
-            ste,
-            reference_ste,
-            sweep,
-            continuation,
-            frf: None,
-        });
-        stage.inc(1);
-    }
+    // The loads in parallel (a continuation sweep is two sequential chains of speeds), the
+    // results in load order and the first failure in load order reported.
+    let loads: Vec<Result<LoadResult>> = case
+        .loads
+        .par_iter()
+        .map(|&i| {
+            let load = analyse_load(engine, reference, case, relief, &study.loads[i]);
+            stage.inc(1);
+            load
+        })
+        .collect();
     stage.finish();
+    let mut out = loads.into_iter().collect::<Result<Vec<_>>>()?;
     if case.frf {
         frequency_responses(engine, case, &mut out, progress)?;
     }
     Ok(out)
+}
+
+/// STE and, if the case asks, its sweeps at one load.
+fn analyse_load(
+    engine: &Engine,
+    reference: Option<&Engine>,
+    case: &Case,
+    relief: &[Relief; 2],
+    load: &crate::study::Load,
+) -> Result<LoadResult> {
+    let study = engine.study;
+    let ste = engine.ste(relief, load.torque).map_err(|e| {
+        stage_error(
+            "contact",
+            format!("case {}, load {}: {e}", case.name, load.name),
+        )
+    })?;
+    let sweep = if case.sweep {
+        Some(engine.sweep(&ste, &study.dynamics.sweep).map_err(|e| {
+            stage_error(
+                "dynamics",
+                format!("case {}, load {}: {e}", case.name, load.name),
+            )
+        })?)
+    } else {
+        None
+    };
+    let continuation = if case.continuation {
+        let settings = crate::dynamics::SweepSettings {
+            initial: crate::dynamics::Initial::Continuation,
+            ..study.dynamics.sweep
+        };
+        Some(engine.sweep(&ste, &settings).map_err(|e| {
+            stage_error(
+                "dynamics",
+                format!("case {}, load {} (continuation): {e}", case.name, load.name),
+            )
+        })?)
+    } else {
+        None
+    };
+    let reference_ste = reference
+        .map(|r| {
+            r.ste(relief, load.torque).map(|ste| ReferenceSte {
+                compliance: study.ste.reference.map(|s| s.model).unwrap_or_default(),
+                ste,
+            })
+        })
+        .transpose()
+        .map_err(|e| {
+            stage_error(
+                "contact",
+                format!(
+                    "case {}, load {} (reference compliance): {e}",
+                    case.name, load.name
+                ),
+            )
+        })?;
+    Ok(LoadResult {
+        name: load.name.clone(),
+        torque_nm: load.torque,
+        ste,
+        reference_ste,
+        sweep,
+        continuation,
+        frf: None,
+    })
 }
 
 /// The frequency response at each load of `case`, the loads in parallel (collected in order),
@@ -392,7 +422,6 @@ fn frequency_responses(
     loads: &mut [LoadResult],
     progress: &Progress,
 ) -> Result<()> {
-    use rayon::prelude::*;
     let study = engine.study;
     let stage = progress.stage(
         format!("frequency response {}", case.name),

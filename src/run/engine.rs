@@ -141,29 +141,44 @@ impl<'a> Engine<'a> {
                 let [p, g] = profiles(relief);
                 self.static_value(objective, [&p, &g])
             }
-            ObjectiveKind::DteRmsMean => {
-                let mut total = 0.0;
-                for torque in self.torques(objective) {
-                    let ste = self.ste(relief, torque)?;
-                    let sw = self.sweep(&ste, &objective.sweep)?;
-                    total += sw.mean_rms().map_err(|e| e.to_string())?;
-                }
-                Ok(total / objective.loads.len() as f64)
-            }
-            ObjectiveKind::DteRmsWorstStable => {
-                let mut total = 0.0;
-                for torque in self.torques(objective) {
-                    let ste = self.ste(relief, torque)?;
-                    let sw = self.sweep(&ste, &objective.sweep)?;
-                    sw.mean_rms().map_err(|e| e.to_string())?;
-                    let mesh = self.mesh(&ste, Vec::new())?;
-                    let frf =
-                        gear_frf(&mesh, &objective.frf, &[&sw], &[]).map_err(|e| e.to_string())?;
-                    total += worst_stable_mean(&frf, &[&sw]);
-                }
-                Ok(total / objective.loads.len() as f64)
-            }
+            ObjectiveKind::DteRmsMean => self.mean_over_loads(objective, |torque| {
+                let ste = self.ste(relief, torque)?;
+                let sw = self.sweep(&ste, &objective.sweep)?;
+                sw.mean_rms().map_err(|e| e.to_string())
+            }),
+            ObjectiveKind::DteRmsWorstStable => self.mean_over_loads(objective, |torque| {
+                let ste = self.ste(relief, torque)?;
+                let sw = self.sweep(&ste, &objective.sweep)?;
+                sw.mean_rms().map_err(|e| e.to_string())?;
+                let mesh = self.mesh(&ste, Vec::new())?;
+                let frf =
+                    gear_frf(&mesh, &objective.frf, &[&sw], &[]).map_err(|e| e.to_string())?;
+                Ok(worst_stable_mean(&frf, &[&sw]))
+            }),
         }
+    }
+
+    /// The mean over the objective's loads of `at_load(torque)`. The loads run in parallel (a
+    /// dynamic measure costs a sweep or a frequency response each, and the last design of an
+    /// optimizer's batch would otherwise run its loads one after the other on one core); the
+    /// values are summed in load order and the first failure in load order is returned, so the
+    /// result does not depend on the thread count.
+    fn mean_over_loads(
+        &self,
+        objective: &Objective,
+        at_load: impl Fn(f64) -> Result<f64, String> + Sync,
+    ) -> Result<f64, String> {
+        use rayon::prelude::*;
+        let values: Vec<Result<f64, String>> = self
+            .torques(objective)
+            .into_par_iter()
+            .map(&at_load)
+            .collect();
+        let mut total = 0.0;
+        for v in values {
+            total += v?;
+        }
+        Ok(total / objective.loads.len() as f64)
     }
 
     /// The pinion torques (N m) of the objective's loads.
