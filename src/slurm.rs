@@ -93,8 +93,12 @@ fn directive(name: &str, value: Option<&str>) -> String {
 
 /// Writes the job folder for `study` (see the module doc).
 pub fn write_job(study_path: &Path, options: &SlurmOptions) -> Result<Job> {
-    if options.shards == 0 {
-        return Err(Error::Usage("--shards: at least 1".into()));
+    let max = crate::archive::MAX_SHARDS;
+    if !(1..=max).contains(&options.shards) {
+        return Err(Error::Usage(format!(
+            "--shards {}: must lie in 1..={max}",
+            options.shards
+        )));
     }
     if options.cpus_per_task == Some(0) {
         return Err(Error::Usage("--cpus-per-task: at least 1".into()));

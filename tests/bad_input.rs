@@ -434,3 +434,395 @@ fn a_benchmark_of_an_unknown_case_or_a_budget_too_small_is_rejected() {
     let text = paper_with("  budgets: [3050, 305]", "  budgets: [3050, 5]");
     rejects("benchmark_budget", &text, &["benchmark.budgets", "5"]);
 }
+
+// Hostile and absurd input (issue 24): every example of its "Why" ends in exit 2 with a
+// message naming the field, flag or file, and no panic.
+
+use std::path::{Path, PathBuf};
+
+use serde_json::Value;
+
+fn repo(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+}
+
+/// A scratch folder for one test (cleared first).
+fn scratch(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("hostile")
+        .join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// Runs `spurlab args` and checks exit 2, no panic, and every needle in stderr.
+fn refused(args: &[&str], needles: &[&str]) -> String {
+    let o = spurlab(args);
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+    assert!(!err.contains("panicked"), "{args:?}: {err}");
+    for n in needles {
+        assert!(err.contains(n), "{args:?}: `{n}` not in {err}");
+    }
+    err
+}
+
+/// The quick archive's reproducible core (manifest, results, study) copied to `dir`.
+fn quick_archive(dir: &Path) -> PathBuf {
+    let from = repo("reports/paper-quick");
+    let to = dir.join("archive");
+    std::fs::create_dir_all(to.join("study/given")).unwrap();
+    for f in [
+        "manifest.json",
+        "results.json",
+        "study/resolved.yaml",
+        "study/given/paper-quick.yaml",
+        "study/given/paper.yaml",
+    ] {
+        std::fs::copy(from.join(f), to.join(f)).unwrap();
+    }
+    to
+}
+
+fn read_json(path: &Path) -> Value {
+    serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap()
+}
+
+fn edit_json(path: &Path, edit: impl FnOnce(&mut Value)) {
+    let mut v = read_json(path);
+    edit(&mut v);
+    std::fs::write(path, serde_json::to_string(&v).unwrap()).unwrap();
+}
+
+#[test]
+fn an_archive_cannot_make_reproduce_read_a_file_outside_it() {
+    let dir = scratch("outside");
+    let archive = quick_archive(&dir);
+    let manifest = archive.join("manifest.json");
+    let original = std::fs::read(&manifest).unwrap();
+    std::fs::write(dir.join("secret.yaml"), "name: secret\n").unwrap();
+    let out = dir.join("out");
+    for (key, value) in [
+        ("given", serde_json::json!(["/etc/passwd"])),
+        ("given", serde_json::json!(["../secret.yaml"])),
+        ("resolved", serde_json::json!("/etc/passwd")),
+        ("resolved", serde_json::json!("study/../../secret.yaml")),
+    ] {
+        std::fs::write(&manifest, &original).unwrap();
+        edit_json(&manifest, |m| m["study_archived"][key] = value.clone());
+        refused(
+            &["reproduce", s(&archive), "--out", s(&out)],
+            &[&format!("study_archived.{key}"), s(&manifest)],
+        );
+        assert!(!out.exists(), "{key}: wrote {}", out.display());
+    }
+    #[cfg(unix)]
+    {
+        std::fs::write(&manifest, &original).unwrap();
+        std::os::unix::fs::symlink("/etc", archive.join("study/etc")).unwrap();
+        edit_json(&manifest, |m| {
+            m["study_archived"]["given"] = serde_json::json!(["study/etc/passwd"])
+        });
+        refused(
+            &["reproduce", s(&archive), "--out", s(&out)],
+            &["study_archived.given", "symbolic link"],
+        );
+    }
+    // An archived study that extends a file outside the archive.
+    std::fs::write(&manifest, &original).unwrap();
+    let resolved = archive.join("study/resolved.yaml");
+    let text = std::fs::read_to_string(&resolved).unwrap();
+    std::fs::write(&resolved, format!("extends: ../../secret.yaml\n{text}")).unwrap();
+    refused(
+        &["reproduce", s(&archive), "--out", s(&out)],
+        &["extends", "inside"],
+    );
+    assert!(!out.exists());
+}
+
+#[test]
+fn reproduce_refuses_results_without_the_cases_the_study_ran() {
+    let dir = scratch("no_cases");
+    let archive = quick_archive(&dir);
+    let results = archive.join("results.json");
+    let original = std::fs::read(&results).unwrap();
+    edit_json(&results, |r| {
+        r["cases"] = serde_json::json!({});
+        r.as_object_mut().unwrap().remove("benchmark");
+    });
+    refused(&["reproduce", s(&archive)], &["results.json", "cases"]);
+    std::fs::write(&results, &original).unwrap();
+    edit_json(&results, |r| {
+        r.as_object_mut().unwrap().remove("benchmark");
+    });
+    refused(&["reproduce", s(&archive)], &["results.json", "benchmark"]);
+    std::fs::write(&results, &original).unwrap();
+    // F takes D's modifications: F without D is no run of this study.
+    edit_json(&results, |r| {
+        r["cases"].as_object_mut().unwrap().remove("D");
+    });
+    refused(&["reproduce", s(&archive)], &["results.json", "`D`"]);
+    std::fs::write(&results, &original).unwrap();
+    edit_json(&results, |r| {
+        r["cases"]["A"]["loads"].as_array_mut().unwrap().pop();
+    });
+    refused(&["reproduce", s(&archive)], &["cases.A.loads"]);
+}
+
+#[test]
+fn reproduce_out_never_replaces_the_archive() {
+    let dir = scratch("replace");
+    let archive = quick_archive(&dir);
+    refused(
+        &["reproduce", s(&archive), "--out", s(&archive)],
+        &["--out", "would replace"],
+    );
+    refused(
+        &["reproduce", s(&archive), "--out", s(&dir)],
+        &["--out", "would replace"],
+    );
+    assert!(archive.join("results.json").is_file());
+}
+
+#[test]
+fn non_ascii_strings_from_archives_are_cut_on_characters() {
+    let dir = scratch("non_ascii");
+    let archive = quick_archive(&dir);
+    edit_json(&archive.join("manifest.json"), |m| {
+        m["git_revision"] = serde_json::json!("ééééééééééé-dirty");
+    });
+    let o = spurlab(&["diff", s(&archive), s(&archive)]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert!(String::from_utf8_lossy(&o.stdout).contains("éééééééééé-dirty"));
+}
+
+/// A partial archive holding only a `shard.json` built from `edit` of a plausible one.
+fn shard_part(dir: &Path, name: &str, edit: impl FnOnce(&mut Value)) -> PathBuf {
+    let part = dir.join(name);
+    std::fs::create_dir_all(&part).unwrap();
+    let mut v = serde_json::json!({
+        "format": "spurlab-shard",
+        "schema": 1,
+        "shard": {"index": 0, "count": 2},
+        "study_path": repo("studies/paper-quick.yaml"),
+        "study_blake3": "0".repeat(64),
+        "cases": ["A"],
+        "units": {"cases": ["A"], "samples": {}},
+        "payload_blake3": "0".repeat(64),
+        "host": null,
+        "slurm_job": null,
+        "run": read_json(&repo("reports/paper-quick/manifest.json")),
+    });
+    edit(&mut v);
+    std::fs::write(part.join("shard.json"), v.to_string()).unwrap();
+    part
+}
+
+#[test]
+fn crafted_shard_manifests_are_refused_before_anything_is_allocated() {
+    let dir = scratch("shards");
+    for (count, index) in [(0u64, 0u64), (1_000_000_000_000, 0), (2, 5)] {
+        let parts: Vec<PathBuf> = (0..2)
+            .map(|k| {
+                shard_part(&dir, &format!("c{count}-{k}"), |v| {
+                    v["shard"] = serde_json::json!({"index": index + k, "count": count})
+                })
+            })
+            .collect();
+        refused(
+            &["merge", s(&parts[0]), s(&parts[1])],
+            &["shard.json: shard", "1 ≤ N ≤ 10000"],
+        );
+    }
+    let huge = shard_part(
+        &dir,
+        "samples",
+        |v| {
+            v["units"] =
+                serde_json::json!({"cases": ["A"], "samples": {"A": [[0, 1_000_000_000_000u64]]}})
+        },
+    );
+    refused(
+        &["merge", s(&huge)],
+        &["units: lists 1000000000000 samples"],
+    );
+    let other = shard_part(&dir, "other", |v| {
+        v["shard"]["index"] = 1.into();
+    });
+    let accents = shard_part(&dir, "accents", |v| {
+        v["study_blake3"] = "é".repeat(40).into();
+    });
+    edit_json(&other.join("shard.json"), |v| {
+        v["study_blake3"] = "é".repeat(40).into();
+    });
+    refused(&["merge", s(&accents), s(&other)], &["has changed", "éééé"]);
+}
+
+#[test]
+fn counts_on_the_command_line_are_bounded() {
+    let dir = scratch("counts");
+    let study = repo("studies/paper-quick.yaml");
+    let target = ["--case", "A", "--load", "p66"];
+    let huge = "18446744073709551615";
+    let mut ste = vec!["ste", s(&study), "--positions", huge];
+    ste.extend(target);
+    refused(&ste, &["--positions", "1001"]);
+    let mut ste = vec!["ste", s(&study), "--positions", "100000"];
+    ste.extend(target);
+    refused(&ste, &["--positions"]);
+    for n in [huge, "100000000000"] {
+        for command in ["sweep", "frf"] {
+            let mut args = vec![command, s(&study), "--speeds", n];
+            args.extend(target);
+            refused(&args, &["--speeds"]);
+        }
+    }
+    let out = dir.join("job");
+    refused(
+        &["slurm", s(&study), "--shards", huge, "--out", s(&out)],
+        &["--shards"],
+    );
+    assert!(!dir.join("job.slurm").exists(), "left a half-written job");
+    refused(&["run", s(&study), "--shard", "0/100000000"], &["--shard"]);
+    refused(&["run", s(&study), "--threads", huge], &["--threads"]);
+}
+
+#[test]
+fn init_refuses_shifts_that_are_not_numbers_naming_the_shift() {
+    let dir = scratch("init");
+    let out = dir.join("s.yaml");
+    for shift in ["nan,0", "0,inf", "0,-inf", "1e300,0"] {
+        let err = refused(
+            &[
+                "init",
+                s(&out),
+                "--teeth",
+                "20,40",
+                "--module",
+                "3",
+                "--face-width",
+                "20",
+                "--torque",
+                "100",
+                "--shift",
+                shift,
+            ],
+            &["--shift"],
+        );
+        assert!(!err.contains("--center-distance"), "{shift}: {err}");
+        assert!(!out.exists());
+    }
+}
+
+#[test]
+fn harmonics_are_checked_against_the_positions() {
+    let dir = scratch("harmonics");
+    let base = repo("studies/paper-quick.yaml");
+    let study = dir.join("h.yaml");
+    std::fs::write(
+        &study,
+        format!(
+            "extends: {}\nste: {{positions: 13}}\nobjectives:\n  ste_h7: {{harmonics: 6}}\n  \
+             ste_h7_loads: {{harmonics: 6}}\n  ste_h7_loads_p90: {{harmonics: 6}}\n",
+            base.display()
+        ),
+    )
+    .unwrap();
+    // `check` accepts it, and then so does the engine: the peak-to-peak objective keeps the
+    // harmonics that 13 positions resolve (6), not the default 7 that panicked.
+    let o = spurlab(&["check", s(&study)]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let loaded = ::spurlab::study::load(&study).unwrap();
+    assert!(loaded.objectives.values().all(|o| o.harmonics <= 6));
+    std::fs::write(
+        &study,
+        format!("extends: {}\nste: {{positions: 13}}\n", base.display()),
+    )
+    .unwrap();
+    refused(
+        &["check", s(&study)],
+        &["objectives.ste_h7.harmonics", "1..=6"],
+    );
+}
+
+#[test]
+fn errors_in_an_extending_file_name_that_file_with_line_and_column() {
+    let dir = scratch("extending");
+    let base = repo("studies/paper.yaml");
+    let head = format!("extends: {}\n", base.display());
+    for (what, body) in [
+        ("duplicate", "name: a\nname: b\n"),
+        ("syntax", "name: a\nste: {mesh: coarse\n"),
+        ("second document", "name: a\n---\nname: b\n"),
+    ] {
+        let study = dir.join(format!("{}.yaml", what.replace(' ', "_")));
+        std::fs::write(&study, format!("{head}{body}")).unwrap();
+        let err = refused(&["check", s(&study)], &[s(&study)]);
+        assert!(!err.contains("unknown field `extends`"), "{what}: {err}");
+        if what != "second document" {
+            assert!(
+                err.contains("line") && err.contains("column"),
+                "{what}: {err}"
+            );
+        }
+    }
+    // In the base file, the base file is named.
+    let bad_base = dir.join("base.yaml");
+    std::fs::write(&bad_base, "name: a\nname: b\n").unwrap();
+    let study = dir.join("on_bad_base.yaml");
+    std::fs::write(&study, "extends: base.yaml\n").unwrap();
+    refused(&["check", s(&study)], &[s(&bad_base), "line"]);
+}
+
+#[test]
+fn deeply_nested_yaml_is_refused_fast() {
+    let depth = 100_000;
+    let text = format!("title: {}x{}\n", "{a: ".repeat(depth), "}".repeat(depth));
+    let study = scratch_study("deep", &text);
+    let started = std::time::Instant::now();
+    refused(&["check", s(&study)], &["nested more than", "line 1"]);
+    assert!(
+        started.elapsed().as_secs_f64() < 5.0,
+        "{:?}",
+        started.elapsed()
+    );
+}
+
+#[test]
+fn a_name_too_long_for_a_file_name_is_refused() {
+    let name = "n".repeat(250);
+    let text = crate::util::paper_with("name: paper\n", &format!("name: {name}\n"));
+    rejects("long_name", &text, &["name", "longer than"]);
+}
+
+#[test]
+fn files_that_are_not_regular_files_are_refused_before_reading() {
+    let dir = scratch("special");
+    refused(&["check", s(&dir)], &["not a regular file", "directory"]);
+    #[cfg(unix)]
+    {
+        refused(&["check", "/dev/zero"], &["not a regular file", "device"]);
+        let fifo = dir.join("fifo.yaml");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        if made.is_ok_and(|s| s.success()) {
+            refused(&["check", s(&fifo)], &["named pipe"]);
+            let study = dir.join("on_fifo.yaml");
+            std::fs::write(&study, "extends: fifo.yaml\nname: x\n").unwrap();
+            refused(&["check", s(&study)], &["extends", "named pipe"]);
+        }
+    }
+    let big = dir.join("big.yaml");
+    std::fs::write(&big, format!("name: x\n#{}\n", "x".repeat(2 << 20))).unwrap();
+    refused(&["check", s(&big)], &["bytes, more than"]);
+}

@@ -25,11 +25,13 @@ use std::time::Instant;
 
 use crate::error::{Error, Result};
 use crate::report::{OutputFile, ProgressMode, StageTiming, blake3_hex};
+use crate::study::{MAX_ARCHIVE_MEMBER_BYTES, read_regular};
 
 use crate::run::{Payload, Role, run_cases};
 
 use super::shard::{
-    MANIFEST_FILE, PAYLOAD_FILE, SHARD_FORMAT, SHARD_SCHEMA, ShardManifest, UnitList, split,
+    MANIFEST_FILE, MAX_LISTED_SAMPLES, PAYLOAD_FILE, SHARD_FORMAT, SHARD_SCHEMA, ShardManifest,
+    UnitList, split,
 };
 use super::whole::{RunOptions, RunOutcome, Setup, write_archive};
 
@@ -65,14 +67,14 @@ fn bad(message: String) -> Error {
 /// Reads `PART/shard.json`.
 fn read_part(path: &Path) -> Result<Part> {
     let file = path.join(MANIFEST_FILE);
-    let text = std::fs::read_to_string(&file).map_err(|e| {
+    let bytes = read_regular(&file, MAX_ARCHIVE_MEMBER_BYTES).map_err(|e| {
         bad(format!(
             "{}: not a partial archive of `spurlab run --shard` (reading {}: {e})",
             path.display(),
             file.display()
         ))
     })?;
-    let manifest: ShardManifest = serde_json::from_str(&text)
+    let manifest: ShardManifest = serde_json::from_slice(&bytes)
         .map_err(|e| bad(format!("{}: not a shard manifest: {e}", file.display())))?;
     if manifest.format != SHARD_FORMAT || manifest.schema != SHARD_SCHEMA {
         return Err(bad(format!(
@@ -82,6 +84,14 @@ fn read_part(path: &Path) -> Result<Part> {
             manifest.schema
         )));
     }
+    manifest
+        .shard
+        .check()
+        .map_err(|e| bad(format!("{}: shard: {e}", file.display())))?;
+    manifest
+        .units
+        .check(MAX_LISTED_SAMPLES)
+        .map_err(|e| bad(format!("{}: units: {e}", file.display())))?;
     Ok(Part {
         path: path.to_path_buf(),
         manifest,
@@ -187,7 +197,7 @@ fn read_payload(part: &Part, expected: &UnitList) -> Result<Payload> {
         )));
     }
     let file = part.path.join(PAYLOAD_FILE);
-    let bytes = std::fs::read(&file).map_err(|e| {
+    let bytes = read_regular(&file, MAX_ARCHIVE_MEMBER_BYTES).map_err(|e| {
         bad(format!(
             "{}: cannot read {}: {e}",
             part.name(),
@@ -235,8 +245,8 @@ pub fn merge(parts: &[PathBuf], options: &MergeOptions) -> Result<RunOutcome> {
         return Err(bad(format!(
             "{}: the study has changed since the shards ran (content BLAKE3 {} now, {} then)",
             first.study_path.display(),
-            &setup.study_hash[..16],
-            &first.study_blake3[..16.min(first.study_blake3.len())]
+            setup.study_hash.chars().take(16).collect::<String>(),
+            first.study_blake3.chars().take(16).collect::<String>()
         )));
     }
     let expected = split(&setup.study, &setup.selected, first.shard.count);

@@ -14,6 +14,7 @@
 //! into a partial archive (`shard`), and `merge` assembles all shards into the archive that
 //! `run` writes, byte for byte in `results.json`, through the same `write_archive`.
 
+mod inside;
 mod merge;
 mod reproduce;
 mod shard;
@@ -22,5 +23,7 @@ pub mod write;
 
 pub use merge::{MergeOptions, merge};
 pub use reproduce::{Reproduction, reproduce};
-pub use shard::{ShardManifest, ShardOutcome, ShardSpec, UnitList, plan, run_shard, split};
+pub use shard::{
+    MAX_SHARDS, ShardManifest, ShardOutcome, ShardSpec, UnitList, plan, run_shard, split,
+};
 pub use whole::{RunOptions, RunOutcome, run, run_study};

@@ -13,11 +13,12 @@ use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
 use crate::report::{Archive, Diff, Manifest, Tolerance, diff_opened, short_revision};
-use crate::study::{SourceFile, load_with_source};
+use crate::study::{MAX_STUDY_BYTES, SourceFile, Study, load_within, read_regular};
 
 use crate::results::diff_layout;
 
-use super::whole::{RunOptions, run_study};
+use super::inside::inside;
+use super::whole::{RunOptions, run_study, select_cases};
 
 /// The outcome of a reproduction.
 #[derive(Debug)]
@@ -131,6 +132,85 @@ impl Drop for Scratch {
     }
 }
 
+/// The cases the archive's `results.json` holds, as `--only` for the reproduction (`None`:
+/// all of the study's). Refused unless they are what a run of the study can have produced:
+/// at least one case, each of the study, with the cases it takes modifications from, at each
+/// of its loads, and the benchmark of each benchmarked case. Otherwise a reproduction would
+/// run less than the archive claims and call the rest reproduced.
+fn archived_cases(old: &Archive, study: &Study) -> Result<Option<Vec<String>>> {
+    let file = old.folder().join("results.json");
+    let bad = |message: String| usage(&file, &message);
+    let cases = old
+        .results
+        .get("cases")
+        .and_then(|c| c.as_object())
+        .filter(|c| !c.is_empty())
+        .ok_or_else(|| bad("`cases` holds no case: there is nothing to reproduce".into()))?;
+    let ran: Vec<String> = cases.keys().cloned().collect();
+    for (name, result) in cases {
+        let case = study.case(name).ok_or_else(|| {
+            bad(format!(
+                "cases.{name}: the archived study has no case `{name}`"
+            ))
+        })?;
+        let held: Vec<&str> = result
+            .get("loads")
+            .and_then(|l| l.as_array())
+            .map(|l| l.iter().filter_map(|l| l.get("name")?.as_str()).collect())
+            .unwrap_or_default();
+        let expected: Vec<&str> = case
+            .loads
+            .iter()
+            .map(|&i| study.loads[i].name.as_str())
+            .collect();
+        if held != expected {
+            return Err(bad(format!(
+                "cases.{name}.loads: holds [{}], the study runs the case at [{}]",
+                held.join(", "),
+                expected.join(", ")
+            )));
+        }
+    }
+    let selected = select_cases(study, Some(&ran))?;
+    if let Some(missing) = selected.iter().find(|c| !ran.contains(c)) {
+        return Err(bad(format!(
+            "cases: lacks case `{missing}`, which the cases it holds take modifications from"
+        )));
+    }
+    if let Some(b) = &study.benchmark {
+        let held = old.results.get("benchmark").and_then(|b| b.as_object());
+        if let Some(missing) = b
+            .cases
+            .iter()
+            .find(|c| ran.contains(c) && !held.is_some_and(|h| h.contains_key(c.as_str())))
+        {
+            return Err(bad(format!(
+                "benchmark: lacks case `{missing}`, which the study benchmarks"
+            )));
+        }
+    }
+    let mut all: Vec<String> = study.cases.iter().map(|c| c.name.clone()).collect();
+    all.sort();
+    Ok((ran != all).then_some(ran))
+}
+
+/// Refuses an `--out` that is the archive being checked or holds it: the reproduction replaces
+/// its output folder, and the archive would be gone.
+fn refuse_replacing(out: &Path, archive: &Path) -> Result<()> {
+    let real = |p: &Path| std::fs::canonicalize(p).ok();
+    let (Some(out_real), Some(archive_real)) = (real(out), real(archive)) else {
+        return Ok(());
+    };
+    if archive_real.starts_with(&out_real) {
+        return Err(Error::Usage(format!(
+            "--out {}: it would replace the archive {} being reproduced; give another folder",
+            out.display(),
+            archive.display()
+        )));
+    }
+    Ok(())
+}
+
 /// Runs the study of `archive` again and compares. `options.out` keeps the reproduced archive
 /// there (otherwise it goes to a scratch folder, removed after); `options.seed` and
 /// `options.only` are taken from the archive.
@@ -160,22 +240,30 @@ pub fn reproduce(
              with `spurlab run` and compare with `spurlab diff`",
         )
     })?;
-    let resolved = old.folder().join(&archived.resolved);
+    let folder = old.folder().to_path_buf();
+    let resolved = inside(
+        &folder,
+        Path::new(&archived.resolved),
+        &manifest_file,
+        "study_archived.resolved",
+    )?;
     if !resolved.is_file() {
         return Err(usage(&resolved, "missing from the archive"));
     }
-    let (mut study, mut source) = load_with_source(&resolved)?;
+    let (mut study, mut source) = load_within(&resolved, Some(&folder))?;
     let mut notes = Vec::new();
-    let given: Vec<SourceFile> = archived
-        .given
-        .iter()
-        .filter_map(|g| {
-            let path = old.folder().join(g);
-            std::fs::read(&path)
-                .ok()
-                .map(|bytes| SourceFile { path, bytes })
-        })
-        .collect();
+    let mut given = Vec::new();
+    for g in &archived.given {
+        let path = inside(
+            &folder,
+            Path::new(g),
+            &manifest_file,
+            "study_archived.given",
+        )?;
+        if let Ok(bytes) = read_regular(&path, MAX_STUDY_BYTES) {
+            given.push(SourceFile { path, bytes });
+        }
+    }
     if given.len() == archived.given.len() && !given.is_empty() {
         source.files = given;
     } else {
@@ -186,7 +274,7 @@ pub fn reproduce(
         ));
     }
     if let Some(t) = &study.templates
-        && !t.is_dir()
+        && !(t.is_dir() && inside(&folder, t, &resolved, "templates").is_ok())
     {
         notes.push(format!(
             "the study's template folder {} is not in the archive: the reproduced report uses \
@@ -195,18 +283,12 @@ pub fn reproduce(
         ));
         study.templates = None;
     }
-    // The cases of the archive, when it ran a subset (`--only`).
-    let ran: Vec<String> = old
-        .results
-        .get("cases")
-        .and_then(|c| c.as_object())
-        .map(|c| c.keys().cloned().collect())
-        .unwrap_or_default();
-    let mut all: Vec<String> = study.cases.iter().map(|c| c.name.clone()).collect();
-    all.sort();
-    let only = (ran != all).then_some(ran);
+    let only = archived_cases(&old, &study)?;
     let (out, scratch) = match &options.out {
-        Some(dir) => (dir.clone(), None),
+        Some(dir) => {
+            refuse_replacing(dir, &folder)?;
+            (dir.clone(), None)
+        }
         None => {
             let dir = std::env::temp_dir().join(format!(
                 "spurlab-reproduce-{}-{}",

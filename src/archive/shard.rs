@@ -63,6 +63,14 @@ pub const SHARD_SCHEMA: u32 = 1;
 pub const MANIFEST_FILE: &str = "shard.json";
 pub const PAYLOAD_FILE: &str = "units.cbor";
 
+/// Most shards a run may have: far more than a cluster array job runs at once, and few enough
+/// that the split's per-shard tables stay small.
+pub const MAX_SHARDS: usize = 10_000;
+
+/// Most Monte-Carlo samples a `shard.json` may list in all, checked before its ranges are
+/// expanded (ten cases at the study's largest `tolerance.samples`).
+pub const MAX_LISTED_SAMPLES: usize = 1_000_000;
+
 /// Shard K of N (K from 0), as `--shard K/N` gives it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 pub struct ShardSpec {
@@ -82,12 +90,26 @@ impl FromStr for ShardSpec {
     fn from_str(s: &str) -> std::result::Result<Self, String> {
         let parse = |t: &str| t.trim().parse::<usize>().ok();
         match s.split_once('/').map(|(k, n)| (parse(k), parse(n))) {
-            Some((Some(index), Some(count))) if count >= 1 && index < count => {
-                Ok(ShardSpec { index, count })
-            }
+            Some((Some(index), Some(count))) => ShardSpec { index, count }
+                .check()
+                .map_err(|e| format!("`{s}`: {e}")),
             _ => Err(format!(
-                "`{s}`: expected K/N with N ≥ 1 and 0 ≤ K < N (shard K of N, counted from 0)"
+                "`{s}`: expected K/N with 1 ≤ N ≤ {MAX_SHARDS} and 0 ≤ K < N (shard K of N, \
+                 counted from 0)"
             )),
+        }
+    }
+}
+
+impl ShardSpec {
+    /// The spec when 1 ≤ N ≤ [`MAX_SHARDS`] and K < N; a shard.json is input too.
+    pub fn check(self) -> std::result::Result<Self, String> {
+        if (1..=MAX_SHARDS).contains(&self.count) && self.index < self.count {
+            Ok(self)
+        } else {
+            Err(format!(
+                "shard {self}: expected K/N with 1 ≤ N ≤ {MAX_SHARDS} and 0 ≤ K < N"
+            ))
         }
     }
 }
@@ -320,6 +342,28 @@ impl UnitList {
         );
         let only_a = a.difference(&b).next().map(|u| (u.clone(), true));
         only_a.or_else(|| b.difference(&a).next().map(|u| (u.clone(), false)))
+    }
+
+    /// Checks what a `shard.json` lists before its ranges are expanded: each range of samples
+    /// non-empty and ascending, and no more samples than `max_samples` in all.
+    pub fn check(&self, max_samples: usize) -> std::result::Result<(), String> {
+        let mut total = 0usize;
+        for (case, ranges) in &self.samples {
+            for r in ranges {
+                if r[0] >= r[1] {
+                    return Err(format!(
+                        "samples of {case}: range {r:?} is empty or reversed"
+                    ));
+                }
+                total = total.saturating_add(r[1] - r[0]);
+            }
+        }
+        if total > max_samples {
+            return Err(format!(
+                "lists {total} samples, more than the {max_samples} a study may have"
+            ));
+        }
+        Ok(())
     }
 
     /// Number of units.

@@ -113,6 +113,11 @@ impl Setup {
             None => Templates::builtin(),
         };
         let threads = options.threads.unwrap_or_else(rayon::current_num_threads);
+        if !(1..=MAX_THREADS).contains(&threads) {
+            return Err(Error::Usage(format!(
+                "--threads {threads}: must lie in 1..={MAX_THREADS}"
+            )));
+        }
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
@@ -149,6 +154,9 @@ impl Setup {
         Ok(m)
     }
 }
+
+/// Most worker threads a run starts: more than any node has cores.
+const MAX_THREADS: usize = 1024;
 
 /// Schema word of the study's content hash.
 const STUDY_HASH_SCHEMA: u32 = 1;
@@ -187,7 +195,7 @@ pub(super) fn write_archive(
 }
 
 /// The cases to run: all, or the named ones plus those they depend on, in execution order.
-fn select_cases(study: &Study, only: Option<&[String]>) -> Result<Vec<String>> {
+pub(super) fn select_cases(study: &Study, only: Option<&[String]>) -> Result<Vec<String>> {
     let Some(only) = only else {
         return Ok(study.cases.iter().map(|c| c.name.clone()).collect());
     };

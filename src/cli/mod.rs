@@ -304,9 +304,10 @@ fn analysis_inputs(
 ) -> Result<(Study, [crate::gear::Relief; 2], f64)> {
     let mut study = study::load(path)?;
     if let Some(n) = o.positions {
-        if n < 3 {
+        if !(3..=study::MAX_POSITIONS).contains(&n) {
             return Err(Error::Usage(format!(
-                "--positions {n}: at least 3 are needed"
+                "--positions {n}: must lie in 3..={} (as ste.positions)",
+                study::MAX_POSITIONS
             )));
         }
         study.ste.positions = n;
@@ -315,6 +316,12 @@ fn analysis_inputs(
         study.ste.fe.level = level;
     }
     if let Some(n) = o.speeds {
+        if !(1..=study::MAX_SPEEDS).contains(&n) {
+            return Err(Error::Usage(format!(
+                "--speeds {n}: must lie in 1..={} (as dynamics.sweep.speeds)",
+                study::MAX_SPEEDS
+            )));
+        }
         study.dynamics.sweep.speeds = n;
     }
     if o.continuation {

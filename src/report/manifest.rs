@@ -136,7 +136,7 @@ impl Manifest {
             MetaItem::new("Study", &self.study_file),
             MetaItem::new(
                 "Study BLAKE3",
-                &self.study_file_blake3[..16.min(self.study_file_blake3.len())],
+                self.study_file_blake3.chars().take(16).collect::<String>(),
             ),
             MetaItem::new("Seed", self.seed.to_string()),
             MetaItem::new("spurlab", &self.spurlab_version),

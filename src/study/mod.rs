@@ -13,6 +13,8 @@
 //! with line and column where the YAML parser gives them.
 
 mod extends;
+mod file;
+mod nesting;
 pub mod raw;
 mod resolved;
 mod starter;
@@ -25,8 +27,9 @@ use serde::Serialize;
 
 use crate::gear::{Pair, Relief, ReliefShape};
 
+pub use file::{MAX_ARCHIVE_MEMBER_BYTES, MAX_STUDY_BYTES, read_regular};
 pub use starter::{StarterPair, starter_study};
-pub use validate::from_raw;
+pub use validate::{MAX_NAME_LEN, MAX_POSITIONS, MAX_SPEEDS, from_raw};
 
 /// A study that failed to load. Exit status 2 at the command line.
 #[derive(Debug, thiserror::Error)]
@@ -405,19 +408,26 @@ pub fn load(path: &Path) -> Result<Study, StudyError> {
 /// Reads, parses and validates a study file, and returns the files it was read from and the
 /// study as resolved, for an archive that must reproduce it.
 pub fn load_with_source(path: &Path) -> Result<(Study, StudySource), StudyError> {
-    let bytes = std::fs::read(path).map_err(|source| StudyError::Read {
+    load_within(path, None)
+}
+
+/// [`load_with_source`], where with `within` every file the study extends must lie inside that
+/// folder (an archive's study is untrusted input).
+pub fn load_within(path: &Path, within: Option<&Path>) -> Result<(Study, StudySource), StudyError> {
+    let bytes = read_regular(path, MAX_STUDY_BYTES).map_err(|source| StudyError::Read {
         path: path.to_path_buf(),
         source,
     })?;
     let text = String::from_utf8(bytes.clone()).map_err(|_| StudyError::Parse {
-        path: "(file)".into(),
+        path: path.display().to_string(),
         message: "the study file is not valid UTF-8".into(),
     })?;
+    check_nesting(&text, path)?;
     let mut files = vec![SourceFile {
         path: path.to_path_buf(),
         bytes,
     }];
-    let (raw, mut study) = match extends::merged(&text, path)? {
+    let (raw, mut study) = match extends::merged(&text, path, within)? {
         Some((value, bases)) => {
             files.extend(bases.into_iter().map(|(path, text)| SourceFile {
                 path,
@@ -449,7 +459,23 @@ pub fn resolved_text(resolved: &raw::RawStudy) -> String {
 
 /// Parses and validates study text.
 pub fn parse(text: &str) -> Result<Study, StudyError> {
+    check_nesting(text, Path::new("(text)"))?;
     parse_raw(text).map(|(_, study)| study)
+}
+
+/// Refuses text that nests deeper than [`nesting::MAX_NESTING`], naming `file`, line and
+/// column, before the parser spends quadratic time on it.
+fn check_nesting(text: &str, file: &Path) -> Result<(), StudyError> {
+    match nesting::too_deep(text) {
+        Some((line, column)) => Err(StudyError::Parse {
+            path: file.display().to_string(),
+            message: format!(
+                "nested more than {} levels deep at line {line} column {column}",
+                nesting::MAX_NESTING
+            ),
+        }),
+        None => Ok(()),
+    }
 }
 
 fn parse_raw(text: &str) -> Result<(raw::RawStudy, Study), StudyError> {

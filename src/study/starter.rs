@@ -80,6 +80,22 @@ pub fn starter_study(s: &StarterPair) -> Result<String, StudyError> {
             format!("must lie in (10, 35) degrees, got {}", s.pressure_angle_deg),
         );
     }
+    if let Some(x) = s.shift
+        && !x.iter().all(|x| x.is_finite() && x.abs() <= 3.0)
+    {
+        return bad(
+            "--shift",
+            format!(
+                "must be two numbers of at most 3 in size (coefficients, in modules), got {},{}",
+                x[0], x[1]
+            ),
+        );
+    }
+    if let Some(a) = s.center_distance_mm
+        && !(a.is_finite() && a > 0.0)
+    {
+        return bad("--center-distance", format!("must be positive, got {a}"));
+    }
     let m = s.module_mm;
     let alpha = s.pressure_angle_deg.to_radians();
     let zsum = (z1 + z2) as f64;

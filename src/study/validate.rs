@@ -27,7 +27,20 @@ fn positive(v: f64, field: &str) -> Result<()> {
     )
 }
 
+/// Longest name of a study, case, load, objective or optimizer: names go into file names
+/// (`reports/<study>.shard-K-of-N`, figures per case and load), which hold 255 bytes.
+pub const MAX_NAME_LEN: usize = 64;
+
 fn identifier(name: &str, field: &str) -> Result<()> {
+    check(
+        name.len() <= MAX_NAME_LEN,
+        field,
+        format!(
+            "a name of {} characters is longer than the {MAX_NAME_LEN} that file names made \
+             of it can hold",
+            name.chars().count()
+        ),
+    )?;
     check(
         !name.is_empty()
             && name
@@ -406,6 +419,9 @@ fn relief_box(raw: &RawReliefBoxes, pair: &Pair) -> Result<ReliefBox> {
     })
 }
 
+/// Most positions per mesh cycle (a contact analysis each): the STE converges by 15.
+pub const MAX_POSITIONS: usize = 1001;
+
 /// Teeth in an FE model beyond which the tables hold no more tooth offsets (4 loaded pairs).
 const MAX_SECTOR_TEETH: usize = 7;
 
@@ -416,9 +432,9 @@ fn ste(
     warnings: &mut Vec<Warning>,
 ) -> Result<SteSettings> {
     check(
-        raw.positions >= 3 && raw.positions <= 1001,
+        (3..=MAX_POSITIONS).contains(&raw.positions),
         "ste.positions",
-        format!("must lie in 3..=1001, got {}", raw.positions),
+        format!("must lie in 3..={MAX_POSITIONS}, got {}", raw.positions),
     )?;
     let needed = loaded.sector_teeth();
     let why = format!(
@@ -508,10 +524,18 @@ fn dynamics_error(e: crate::dynamics::DynamicsError, field: &str) -> StudyError 
     }
 }
 
+/// Most speeds of a sweep (a time integration each): the paper's sweeps have 200.
+pub const MAX_SPEEDS: usize = 10_000;
+
 fn sweep_settings(
     settings: crate::dynamics::SweepSettings,
     field: &str,
 ) -> Result<crate::dynamics::SweepSettings> {
+    check(
+        settings.speeds <= MAX_SPEEDS,
+        format!("{field}.speeds"),
+        format!("must lie in 1..={MAX_SPEEDS}, got {}", settings.speeds),
+    )?;
     settings.validate().map_err(|e| dynamics_error(e, field))?;
     Ok(settings)
 }
@@ -607,7 +631,14 @@ fn objectives(
         .map(|(name, o)| {
             let f = |k: &str| format!("objectives.{name}.{k}");
             identifier(name, &format!("objectives.{name}"))?;
-            let harmonics = o.harmonics.unwrap_or(DEFAULT_OBJECTIVE_HARMONICS);
+            // An objective of another kind never reads its harmonics, but the evaluator that
+            // computes every measure at once needs a count the positions resolve.
+            let harmonics = match o.kind {
+                RawObjectiveKind::SteHarmonicMean => {
+                    o.harmonics.unwrap_or(DEFAULT_OBJECTIVE_HARMONICS)
+                }
+                _ => DEFAULT_OBJECTIVE_HARMONICS.min(max_harmonics),
+            };
             check(
                 o.harmonics.is_none() || o.kind == RawObjectiveKind::SteHarmonicMean,
                 f("harmonics"),

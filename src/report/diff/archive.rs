@@ -236,7 +236,8 @@ pub fn short_revision(rev: &str) -> String {
         Some(s) => (s, "-dirty"),
         None => (rev, ""),
     };
-    format!("{}{dirty}", &sha[..sha.len().min(10)])
+    // Characters, not bytes: a manifest is input, and its revision need not be ASCII.
+    format!("{}{dirty}", sha.chars().take(10).collect::<String>())
 }
 
 #[cfg(test)]
