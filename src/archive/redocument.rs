@@ -5,7 +5,9 @@
 //! sections, the figures) costs seconds instead of the study's minutes. The results are read
 //! back (the layout of [`crate::results`]); each case's relief is rebuilt from its Table 4
 //! values and the pair's tip roll (the one landmark Table 4 omits), so every figure is drawn
-//! from the same numbers (the relief's to the rounding of its trip through degrees). `results.json` and `manifest.json` are written unchanged; the manifest
+//! from the same numbers (the relief's to the rounding of its trip through degrees). The archive
+//! is written as a whole, atomically; its other top-level files (a merged run's `shards.json`)
+//! are kept. `results.json` and `manifest.json` are written unchanged; the manifest
 //! keeps the timings of the run that computed them.
 
 use std::collections::BTreeMap;
@@ -17,8 +19,9 @@ use crate::error::{Error, Result};
 use crate::gear::{Pair, PairSummary, Relief};
 use crate::report::{Manifest, OutputFile, RESULTS_SCHEMA, Templates};
 use crate::results::{CaseBenchmark, CaseResult, CaseRun, ReliefTable4, RunData};
-use crate::study::load_with_source;
+use crate::study::{MAX_ARCHIVE_MEMBER_BYTES, load_within, read_regular};
 
+use super::inside::inside;
 use super::write;
 
 /// The part of `results.json` that the report reads.
@@ -37,8 +40,10 @@ fn usage(path: &Path, message: impl std::fmt::Display) -> Error {
     Error::Usage(format!("{}: {message}", path.display()))
 }
 
+/// An archive member: a regular file of bounded size (archives are input from others).
 fn read(path: &Path) -> Result<Vec<u8>> {
-    std::fs::read(path).map_err(|e| usage(path, format!("cannot read: {e}")))
+    read_regular(path, MAX_ARCHIVE_MEMBER_BYTES)
+        .map_err(|e| usage(path, format!("cannot read: {e}")))
 }
 
 /// Gear `i`'s relief from its Table 4 values (degrees, millimetres) on `pair`.
@@ -87,7 +92,21 @@ fn load(archive: &Path) -> Result<Loaded> {
             ),
         ));
     }
-    let (study, _) = load_with_source(&archive.join(&archived.resolved))?;
+    let resolved = inside(
+        archive,
+        Path::new(&archived.resolved),
+        &manifest_file,
+        "study_archived.resolved",
+    )?;
+    let (mut study, _) = load_within(&resolved, Some(archive))?;
+    // A template folder outside the archive is not used: the built-in templates are.
+    if study
+        .templates
+        .as_ref()
+        .is_some_and(|t| !(t.is_dir() && inside(archive, t, &resolved, "templates").is_ok()))
+    {
+        study.templates = None;
+    }
     let (mut cases, mut benchmark) = (stored.cases, stored.benchmark);
     let run = RunData {
         study: stored.study,
@@ -132,18 +151,33 @@ pub fn redocument(archive: &Path, out: &Path) -> Result<()> {
         archived,
     } = load(archive)?;
     let context = crate::document::context(&study, &run, &results, &manifest)?;
+    let manifest_file = archive.join("manifest.json");
     let mut files = Vec::new();
     for path in archived.given.iter().chain([&archived.resolved]) {
+        let member = inside(archive, Path::new(path), &manifest_file, "study_archived")?;
         files.push(OutputFile {
             path: path.into(),
-            contents: read(&archive.join(path))?,
+            contents: read(&member)?,
         });
     }
-    let templates = match &study.templates {
-        Some(dir) if dir.is_dir() => {
-            Templates::with_folder(dir).map_err(|e| Error::Usage(e.to_string()))?
+    // Files the report does not write (a merged run's shards.json) are kept: the new archive
+    // replaces the folder as a whole.
+    let written = ["index.html", "report.md", "results.json", "manifest.json"];
+    for entry in std::fs::read_dir(archive).map_err(|e| usage(archive, e))? {
+        let entry = entry.map_err(|e| usage(archive, e))?;
+        let name = entry.file_name();
+        if entry.file_type().is_ok_and(|t| t.is_file())
+            && !written.iter().any(|w| name == std::ffi::OsStr::new(w))
+        {
+            files.push(OutputFile {
+                path: name.clone().into(),
+                contents: read(&entry.path())?,
+            });
         }
-        _ => Templates::builtin(),
+    }
+    let templates = match &study.templates {
+        Some(dir) => Templates::with_folder(dir).map_err(|e| Error::Usage(e.to_string()))?,
+        None => Templates::builtin(),
     };
     write::write(out, &context, &templates, &results, &manifest, files)
 }

@@ -49,9 +49,7 @@ impl Verdict {
     fn of(parts: &[Order]) -> Self {
         if parts.iter().all(|p| *p == Order::Holds) {
             Verdict::Agrees
-        } else if parts.iter().any(|p| *p == Order::Holds) {
-            Verdict::Partly
-        } else if parts.iter().all(|p| *p == Order::Tie) {
+        } else if parts.contains(&Order::Holds) || parts.iter().all(|p| *p == Order::Tie) {
             Verdict::Partly
         } else {
             Verdict::Differs
@@ -252,12 +250,15 @@ fn fig3_check(doc: &Doc) -> Option<Check> {
     })
 }
 
+/// (torque, load name, speed average, STE peak-to-peak) of one load.
+type LoadAvg = (f64, String, Avg, f64);
+
 fn load_trend_check(doc: &Doc, name: &str, fig: u32) -> Option<Check> {
     if !doc.paper_has(name) {
         return None;
     }
     let r = doc.result(name)?;
-    let mut by_load: Vec<(f64, String, Avg, f64)> = r
+    let mut by_load: Vec<LoadAvg> = r
         .loads
         .iter()
         .filter_map(|l| {
@@ -287,7 +288,7 @@ fn load_trend_check(doc: &Doc, name: &str, fig: u32) -> Option<Check> {
         tab_ref("ste-summary")
     );
     // The RMS ranks of the loads against their STE peak-to-peak ranks.
-    let rank = |key: &dyn Fn(&(f64, String, Avg, f64)) -> f64| {
+    let rank = |key: &dyn Fn(&LoadAvg) -> f64| {
         let mut idx: Vec<usize> = (0..by_load.len()).collect();
         idx.sort_by(|&i, &j| key(&by_load[i]).total_cmp(&key(&by_load[j])));
         idx

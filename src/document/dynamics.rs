@@ -32,10 +32,13 @@ const ENVELOPE_NOTE: &str = "Light bands, in each curve's colour: the range of t
                              several coexist; the curve is the perturbed start that the paper \
                              plots; logarithmic RMS axis. ";
 
+/// (speed, lowest, highest) stations of one band, over consecutive speeds.
+type BandRun = Vec<(f64, f64, f64)>;
+
 /// The range (lowest, highest) of the stable periodic orbits of `frf` at the speeds of `rpm`,
 /// in runs of consecutive speeds that have one (a band is not drawn across a gap).
-fn stable_envelope(frf: &Frf, rpm: &[f64]) -> Vec<Vec<(f64, f64, f64)>> {
-    let mut runs: Vec<Vec<(f64, f64, f64)>> = vec![Vec::new()];
+fn stable_envelope(frf: &Frf, rpm: &[f64]) -> Vec<BandRun> {
+    let mut runs: Vec<BandRun> = vec![Vec::new()];
     for &n in rpm {
         let at: Vec<f64> = super::frf::stable_at(frf, n)
             .into_iter()
@@ -54,7 +57,7 @@ fn stable_envelope(frf: &Frf, rpm: &[f64]) -> Vec<Vec<(f64, f64, f64)>> {
 }
 
 /// The log axis of a paper figure's counterpart: over its curves and its bands.
-fn paper_axis(items: &[(String, &Sweep)], bands: &[(String, Vec<Vec<(f64, f64, f64)>>)]) -> Axis {
+fn paper_axis(items: &[(String, &Sweep)], bands: &[(String, Vec<BandRun>)]) -> Axis {
     let curves = items
         .iter()
         .flat_map(|(_, sw)| finite_points(&sw.rpm, &sw.response.rms))
@@ -307,7 +310,7 @@ fn comparison_figure(doc: &Doc, axis: &Axis) -> Option<(String, Figure)> {
                 .map(|r| format!("{n}, {}", lower_first(&r.title)))
         })
         .collect();
-    let bands: Vec<(String, Vec<Vec<(f64, f64, f64)>>)> = if is_paper {
+    let bands: Vec<(String, Vec<BandRun>)> = if is_paper {
         items
             .iter()
             .filter_map(|(n, sw)| {
@@ -408,7 +411,7 @@ fn case_figure(doc: &Doc, name: &str) -> (String, Figure) {
     let paper_fig = paper_figure_of(name).filter(|_| doc.paper_has(name));
     let counterpart = doc.paper_optimum_of(name);
     let id = doc.id(&["dte", name, "loads"]);
-    let bands: Vec<(String, Vec<Vec<(f64, f64, f64)>>)> = if paper_fig.is_some() {
+    let bands: Vec<(String, Vec<BandRun>)> = if paper_fig.is_some() {
         r.loads
             .iter()
             .filter_map(|l| {
