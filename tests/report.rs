@@ -104,6 +104,14 @@ fn check_report(out: &Path) -> BTreeSet<String> {
             !link.contains("://"),
             "report.md links outside the folder: {link}"
         );
+        // A cross reference links to a figure's or table's anchor, which index.html has.
+        if let Some(anchor) = link.strip_prefix('#') {
+            assert!(
+                html.contains(&format!("id=\"{anchor}\"")),
+                "report.md links to missing anchor {link}"
+            );
+            continue;
+        }
         assert!(
             out.join(link).is_file(),
             "report.md links to missing {link}"
@@ -184,8 +192,17 @@ fn quick_paper_report_holds_every_figure_inline_with_data_and_valid_links() {
     // The paper's values stand beside ours: Table 2's base radius, Table 4's tip relief.
     assert!(html.contains("39.467") && html.contains("60.61"));
     assert!(html.contains("D (paper)") && html.contains("E (paper)"));
+    // The outline: the claims and a section per result of the paper (8), beyond the paper (4),
+    // appendices A–C.
     let sections = html.matches("<section id=\"sec-").count();
-    assert_eq!(sections, 7, "seven numbered sections");
+    assert_eq!(sections, 15, "15 sections");
+    let at = |s: &str| html.find(s).unwrap_or_else(|| panic!("no {s}"));
+    assert!(at("id=\"sec-1\"") < at("id=\"tab-paper-checks\""));
+    assert!(at("id=\"tab-paper-checks\"") < at("id=\"sec-2\""));
+    assert!(at("id=\"sec-8\"") < at("class=\"part\">Beyond the paper<"));
+    assert!(at("class=\"part\">Beyond the paper<") < at("class=\"part\">Appendices<"));
+    assert!(at("class=\"part\">Appendices<") < at("id=\"sec-A\""));
+    assert!(at("id=\"sec-A\"") < at("id=\"tab-bifurcations-a\""));
     robust_design_is_stated_against_the_nominal_one(&out);
 }
 
@@ -312,5 +329,6 @@ cases:
     );
     let html = read(&out.join("index.html"));
     assert!(!html.contains("Manufacturing tolerances") && !html.contains("id=\"tab-table4\""));
-    assert!(html.contains("no published values"));
+    // Without published values: no claims, no "beyond the paper".
+    assert!(!html.contains("id=\"tab-paper-checks\"") && !html.contains(">Beyond the paper<"));
 }

@@ -69,10 +69,12 @@ fn paper_axis(items: &[(String, &Sweep)], bands: &[(String, Vec<BandRun>)]) -> A
 }
 
 /// The style of the load at index `i` in a figure of one case at several loads.
+/// Loads differ by dash as well as colour, so that they stay apart in grayscale.
 fn load_style(i: usize) -> Style {
+    const DASHES: [Dash; 3] = [Dash::Solid, Dash::Dashed, Dash::Dotted];
     Style {
         color: PALETTE[i % PALETTE.len()],
-        dash: Dash::Solid,
+        dash: DASHES[i % DASHES.len()],
         marker: MARKERS[i % MARKERS.len()],
     }
 }
