@@ -14,7 +14,7 @@
 //! located to 1/25 of the sweep's spacing by a finer continuation without the sweeps' secant
 //! extrapolation (which can jump off a stable orbit: see `check_jumps`).
 
-use spurlab::dynamics::continuation::{BifurcationKind, EndKind, Frf, FrfBranch};
+use spurlab::dynamics::continuation::{BifurcationKind, EndKind, Frf, FrfBranch, Stability};
 use spurlab::dynamics::{Branch, Initial, Sweep, SweepSettings, speed_response};
 use spurlab::fe::ComplianceCache;
 use spurlab::run::Engine;
@@ -63,7 +63,7 @@ fn on_branch_within(frf: &Frf, i: usize, n: u32, rms: f64, tol: f64) -> Option<(
     frf.at[i]
         .orbits
         .iter()
-        .find(|o| o.stable && n.is_multiple_of(o.period) && (o.rms - rms).abs() <= tol * rms)
+        .find(|o| o.stability == Stability::Stable && n.is_multiple_of(o.period) && (o.rms - rms).abs() <= tol * rms)
         .map(|o| (o.branch, o.period))
 }
 
@@ -246,7 +246,7 @@ fn stretch(
         if (up && q.rpm >= towards) || (!up && q.rpm <= towards) {
             return (path, None);
         }
-        if q.bifurcation.is_some() || !q.stable {
+        if q.bifurcation.is_some() || q.stability != Stability::Stable {
             return (path, Some((q.rpm, q.bifurcation)));
         }
     }
@@ -289,7 +289,7 @@ fn check_jumps(
                 frf.at[i]
                     .orbits
                     .iter()
-                    .map(|o| (o.branch, o.period, o.stable, o.rms))
+                    .map(|o| (o.branch, o.period, o.stability, o.rms))
                     .collect::<Vec<_>>(),
                 frf.failures
             );
@@ -318,7 +318,7 @@ fn check_jumps(
                 frf.at[j]
                     .orbits
                     .iter()
-                    .map(|o| (o.branch, o.period, o.stable, o.rms))
+                    .map(|o| (o.branch, o.period, o.stability, o.rms))
                     .collect::<Vec<_>>(),
                 frf.failures
             );
@@ -365,7 +365,7 @@ fn check_jumps(
             state = resp.end_state;
             let on = on_path(&path, r).is_some()
                 && at_r.orbits.iter().any(|o| {
-                    o.branch == b && o.stable && (o.rms - resp.rms).abs() <= 0.05 * resp.rms
+                    o.branch == b && o.stability == Stability::Stable && (o.rms - resp.rms).abs() <= 0.05 * resp.rms
                 });
             if !on {
                 jump = Some((last, r));

@@ -5,7 +5,7 @@
 //! the worst-stable objective beside the perturbed-start one.
 
 use crate::dynamics::Sweep;
-use crate::dynamics::continuation::{BifurcationKind, EndKind, Frf};
+use crate::dynamics::continuation::{BifurcationKind, EndKind, Frf, FrfPoint, Stability};
 use crate::report::{Axis, Dash, Figure, Marker, PALETTE, Section, Series, Table};
 use crate::study::{CaseProfile, ObjectiveKind};
 
@@ -33,14 +33,22 @@ fn kind_marker(k: BifurcationKind) -> Marker {
     }
 }
 
-/// The RMS of every stable orbit of `frf` at `rpm`: on each segment of two stable points that
-/// spans it, linearly interpolated.
+/// The class of the stretch between two consecutive points of a branch.
+fn segment(p: &FrfPoint, q: &FrfPoint) -> Stability {
+    p.stability.segment(q.stability)
+}
+
+/// The RMS of every stable orbit of `frf` at `rpm`: on each stable segment that spans it
+/// (as in [`Frf::worst_stable`]), linearly interpolated.
 fn stable_at(frf: &Frf, rpm: f64) -> Vec<f64> {
     let mut out = vec![];
     for b in &frf.branches {
         for w in b.points.windows(2) {
             let (p, q) = (&w[0], &w[1]);
-            if p.stable && q.stable && (p.rpm - rpm) * (q.rpm - rpm) <= 0.0 && p.rpm != q.rpm {
+            if segment(p, q) == Stability::Stable
+                && (p.rpm - rpm) * (q.rpm - rpm) <= 0.0
+                && p.rpm != q.rpm
+            {
                 out.push(p.rms + (rpm - p.rpm) / (q.rpm - p.rpm) * (q.rms - p.rms));
             }
         }
@@ -81,7 +89,11 @@ fn jumps(frf: &Frf) -> Vec<(f64, BifurcationKind, bool)> {
             let before = i.checked_sub(1).map(|k| &b.points[k]);
             let after = b.points.get(i + 1);
             let stable_side = match (before, after) {
-                (Some(a), Some(c)) if a.stable != c.stable => Some(if a.stable { a } else { c }),
+                (Some(a), Some(c)) => match (a.stability, c.stability) {
+                    (Stability::Stable, Stability::Unstable) => Some(a),
+                    (Stability::Unstable, Stability::Stable) => Some(c),
+                    _ => None,
+                },
                 _ => None,
             };
             let Some(s) = stable_side else { continue };
@@ -93,7 +105,12 @@ fn jumps(frf: &Frf) -> Vec<(f64, BifurcationKind, bool)> {
                     .find(|f| f.branch == bi && f.rpm == p.rpm)
                     .and_then(|f| f.doubled_branch)
                     .and_then(|d| frf.branches.get(d))
-                    .is_some_and(|d| d.points.iter().take(3).any(|q| q.stable));
+                    .is_some_and(|d| {
+                        d.points
+                            .iter()
+                            .take(3)
+                            .any(|q| q.stability == Stability::Stable)
+                    });
                 if smooth {
                     continue;
                 }
@@ -105,10 +122,42 @@ fn jumps(frf: &Frf) -> Vec<(f64, BifurcationKind, bool)> {
     out
 }
 
-/// The branch-curve figure of case `name` at `load` and its text.
-/// A stretch of one branch of constant stability: (period, stable, (rpm, RMS) points).
-type Run = (u32, bool, Vec<(f64, f64)>);
+/// A stretch of one branch of one class: (period, class, (rpm, RMS) points).
+type Run = (u32, Stability, Vec<(f64, f64)>);
 
+/// The stretches of one class of every branch ([`segment`] decides a segment's class).
+fn runs(frf: &Frf) -> Vec<Run> {
+    let mut runs: Vec<Run> = vec![];
+    for b in &frf.branches {
+        let mut open: Option<(Stability, Vec<(f64, f64)>)> = None;
+        for w in b.points.windows(2) {
+            let class = segment(&w[0], &w[1]);
+            let q = (w[1].rpm, w[1].rms);
+            match &mut open {
+                Some((c, points)) if *c == class => points.push(q),
+                _ => {
+                    runs.extend(open.take().map(|(c, points)| (b.period, c, points)));
+                    open = Some((class, vec![(w[0].rpm, w[0].rms), q]));
+                }
+            }
+        }
+        runs.extend(open.map(|(c, points)| (b.period, c, points)));
+    }
+    runs.sort_by_key(|(period, class, _)| (*period, *class != Stability::Stable));
+    runs
+}
+
+/// How a stretch of each class is drawn: stable solid and wide, unstable dashed, neutral
+/// dotted (a vertical family at one speed: a dotted line there is distinct from both).
+fn class_style(class: Stability) -> (Dash, u32) {
+    match class {
+        Stability::Stable => (Dash::Solid, 2),
+        Stability::Unstable => (Dash::Dashed, 1),
+        Stability::Neutral => (Dash::Dotted, 2),
+    }
+}
+
+/// The branch-curve figure of case `name` at `load` and its text.
 fn load_figure(
     doc: &Doc,
     name: &str,
@@ -127,7 +176,7 @@ fn load_figure(
         }
     };
     for b in &frf.branches {
-        for p in b.points.iter().filter(|p| p.stable) {
+        for p in b.points.iter().filter(|p| p.stability == Stability::Stable) {
             include(p.rms);
         }
     }
@@ -147,59 +196,40 @@ fn load_figure(
         speed_axis(),
         Axis::new("RMS of x̄ = DTE/b", "").log().range(lo, hi),
     );
-    // One series per stretch of constant stability; the legend names each period once (on a
-    // stable stretch) and the dashes once, in a grey sample.
-    let mut runs: Vec<Run> = vec![];
-    for b in &frf.branches {
-        let mut run: Vec<(f64, f64)> = vec![];
-        let mut stable = b.points.first().is_some_and(|p| p.stable);
-        for p in &b.points {
-            if p.stable != stable && p.bifurcation.is_none() {
-                let join = *run.last().unwrap_or(&(p.rpm, p.rms));
-                if run.len() >= 2 {
-                    runs.push((b.period, stable, std::mem::take(&mut run)));
-                }
-                run = vec![join];
-                stable = p.stable;
-            }
-            run.push((p.rpm, p.rms));
-        }
-        if run.len() >= 2 {
-            runs.push((b.period, stable, run));
-        }
-    }
-    runs.sort_by_key(|(period, stable, _)| (*period, !*stable));
+    // One series per stretch of one class; the legend names each period once (on a stable
+    // stretch) and the unstable and neutral dashes once each, in a grey sample.
+    let runs = runs(frf);
     let mut named: Vec<u32> = vec![];
-    for (period, stable, points) in runs {
-        let label = if !stable || named.contains(&period) {
+    for (period, class, points) in &runs {
+        let label = if *class != Stability::Stable || named.contains(period) {
             String::new()
         } else {
-            named.push(period);
+            named.push(*period);
             format!("period {period}")
         };
+        let (dash, width) = class_style(*class);
         f = f.with_series(
-            Series::line(label, points)
-                .color(period_color(period))
-                .dash(if stable { Dash::Solid } else { Dash::Dashed })
-                .width(if stable { 2 } else { 1 }),
+            Series::line(label, points.clone())
+                .color(period_color(*period))
+                .dash(dash)
+                .width(width),
         );
     }
-    if frf
-        .branches
-        .iter()
-        .any(|b| b.points.iter().any(|p| !p.stable))
-    {
-        // A legend sample of the unstable dash, drawn on a point of the first branch.
-        let at = frf.branches[0].points[0].clone();
-        f = f.with_series(
-            Series::line(
-                "unstable (any period)",
-                vec![(at.rpm, at.rms), (at.rpm, at.rms)],
-            )
-            .color(GREY)
-            .dash(Dash::Dashed)
-            .width(1),
-        );
+    let at = frf.branches[0].points[0].clone();
+    for class in [Stability::Unstable, Stability::Neutral] {
+        if runs.iter().any(|r| r.1 == class) {
+            // A legend sample of the class's dash, drawn on a point of the first branch.
+            let (dash, width) = class_style(class);
+            f = f.with_series(
+                Series::line(
+                    format!("{} (any period)", class.name()),
+                    vec![(at.rpm, at.rms), (at.rpm, at.rms)],
+                )
+                .color(GREY)
+                .dash(dash)
+                .width(width),
+            );
+        }
     }
     if let Some(p) = perturbed {
         f = f.with_series(

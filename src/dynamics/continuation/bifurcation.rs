@@ -4,7 +4,11 @@
 //! **Detection.** Between two accepted points u_k, u_{k+1} a sign change of a test function of
 //! [`super::floquet`] brackets a bifurcation: ψ_F (fold; counted only when the Ω-component of
 //! the tangent turns too, otherwise the sign change is a branch point), ψ_PD (period doubling),
-//! ψ_NS (Neimark–Sacker, while the multipliers are complex at both points).
+//! ψ_NS (Neimark–Sacker, while the multipliers are complex at both points). A step from or to
+//! a point of a vertical neutral family (a linear regime's period-doubled orbits at one speed:
+//! tangent's Ω-component and μ − 1 both zero to the integration error) brackets no fold: there
+//! the signs of ψ_F and of the Ω-component are noise, and where the family meets the
+//! contact-loss branch the speed starts to change without turning back.
 //!
 //! **Location.** The test function is a function of the arclength σ ∈ (0, Δs) of the step:
 //! each evaluation solves the corrector from u_k along the step's tangent at σ, and the
@@ -22,7 +26,7 @@ use serde::{Deserialize, Serialize};
 
 use super::arclength::{Point, Vec3, correct, divisor_gap, tangent, unknowns};
 use super::floquet::{
-    eigenvector, fold_test, multipliers, neimark_sacker_test, period_doubling_test,
+    Stability, eigenvector, fold_test, multipliers, neimark_sacker_test, period_doubling_test,
 };
 use super::settings::FrfSettings;
 use super::shooting::{ForcedSystem, Orbit, ShootingError};
@@ -111,7 +115,11 @@ pub(crate) fn detect<S: ForcedSystem>(
         }
     };
     let (t0, t1) = (from.tangent[2], to.tangent[2]);
-    if t0 * t1 < 0.0 && t0.abs().max(t1.abs()) > NOISE {
+    let on_family = |p: &Point| {
+        p.tangent[2].abs() <= NOISE
+            && Stability::of(p.orbit.map.monodromy, s.neutral_tolerance()) == Stability::Neutral
+    };
+    if t0 * t1 < 0.0 && t0.abs().max(t1.abs()) > NOISE && !on_family(from) && !on_family(to) {
         check(Kind::Fold, &|o: &Orbit| Some(fold_test(o.map.monodromy)));
     }
     check(Kind::PeriodDoubling, &|o: &Orbit| {

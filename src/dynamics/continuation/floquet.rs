@@ -3,7 +3,9 @@
 //!
 //! The multipliers μ₁, μ₂ are the eigenvalues of the monodromy matrix M (2×2):
 //! μ = tr M/2 ± √((tr M/2)² − det M). The orbit is asymptotically stable when both lie inside
-//! the unit circle (Floquet; Nayfeh & Balachandran 3.2). A bifurcation is where one leaves it
+//! the unit circle (Floquet; Nayfeh & Balachandran 3.2), unstable when one lies outside, and
+//! numerically neutral ([`Stability::Neutral`]) when the largest modulus is within the
+//! computation's accuracy of 1. A bifurcation is where one leaves it
 //! (Kuznetsov, *Elements of Applied Bifurcation Theory*, 3rd ed., 2004, 4.5–4.7; Seydel 7.4):
 //!
 //! ```text
@@ -21,7 +23,63 @@
 //! model: a complex pair has |μ|² = det M = e^{−2nζT} < 1, so ψ_NS < 0 always. The test is
 //! still evaluated, for systems whose trace is not negative.
 
+use serde::{Deserialize, Serialize};
+
 use super::shooting::Mat2;
+
+/// The stability class of a periodic orbit: where its multipliers lie against the unit
+/// circle, with a band of half-width τ around the circle ([`Stability::of`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Stability {
+    /// Both multipliers inside the circle by more than τ: asymptotically stable.
+    Stable,
+    /// The largest modulus within τ of 1: on the circle to the accuracy of the computation.
+    /// The orbits of a linear regime's period-doubled family (one speed, multiplier exactly 1)
+    /// and the bifurcation points themselves are neutral; their sign of |μ| − 1 is noise.
+    Neutral,
+    /// A multiplier outside the circle by more than τ.
+    Unstable,
+}
+
+impl Stability {
+    /// The class of the monodromy `m` with the band half-width `tolerance` (τ, see
+    /// `FrfSettings::neutral_tolerance`): ρ = max |μ| < 1 − τ stable, |ρ − 1| ≤ τ neutral,
+    /// ρ > 1 + τ unstable.
+    pub fn of(m: Mat2, tolerance: f64) -> Self {
+        let rho = spectral_radius(m);
+        if (rho - 1.0).abs() <= tolerance {
+            Self::Neutral
+        } else if rho < 1.0 {
+            Self::Stable
+        } else {
+            Self::Unstable
+        }
+    }
+
+    /// The class of the stretch of a branch between two computed points of classes `self` and
+    /// `other`: a neutral end takes the other's class (a stable stretch that ends at a fold, a
+    /// period doubling or a neutral family is stable up to that end), two neutral ends are a
+    /// neutral stretch, and a stable end with an unstable one holds a crossing, so the stretch
+    /// is not stable: unstable.
+    pub fn segment(self, other: Self) -> Self {
+        match (self, other) {
+            (a, b) if a == b => a,
+            (Self::Neutral, b) => b,
+            (a, Self::Neutral) => a,
+            _ => Self::Unstable,
+        }
+    }
+
+    /// Lower case, as in results.json.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Stable => "stable",
+            Self::Neutral => "neutral",
+            Self::Unstable => "unstable",
+        }
+    }
+}
 
 /// Multipliers as (re, im), the larger modulus first.
 pub fn multipliers(m: Mat2) -> [[f64; 2]; 2] {
@@ -49,11 +107,6 @@ pub fn determinant(m: Mat2) -> f64 {
 pub fn spectral_radius(m: Mat2) -> f64 {
     let [a, b] = multipliers(m);
     a[0].hypot(a[1]).max(b[0].hypot(b[1]))
-}
-
-/// Both multipliers strictly inside the unit circle.
-pub fn is_stable(m: Mat2) -> bool {
-    spectral_radius(m) < 1.0
 }
 
 /// ψ_F = det(M − I).
@@ -111,7 +164,7 @@ mod tests {
         );
         let mu = multipliers(m);
         assert!((mu[0][0] - 1.5).abs() < 1e-13 && (mu[1][0] - 0.2).abs() < 1e-13);
-        assert!(!is_stable(m));
+        assert_eq!(Stability::of(m, 1e-6), Stability::Unstable);
         assert!((fold_test(m) - (1.0 - 1.5) * (1.0 - 0.2)).abs() < 1e-13);
         assert!((period_doubling_test(m) - 2.5 * 1.2).abs() < 1e-13);
         assert_eq!(neimark_sacker_test(m), None);
@@ -126,10 +179,43 @@ mod tests {
         let rot = [[r * th.cos(), -r * th.sin()], [r * th.sin(), r * th.cos()]];
         let mu = multipliers(rot);
         assert!((mu[0][0] - r * th.cos()).abs() < 1e-15 && (mu[0][1] - r * th.sin()).abs() < 1e-15);
-        assert!(is_stable(rot));
+        assert_eq!(Stability::of(rot, 1e-6), Stability::Stable);
         assert!((neimark_sacker_test(rot).unwrap() - (r * r - 1.0)).abs() < 1e-15);
         assert!((liouville_error(rot, (r * r).ln())).abs() < 1e-15);
         let flip = [[-1.0, 0.3], [0.0, 0.5]];
         assert!(period_doubling_test(flip).abs() < 1e-15);
+    }
+
+    /// diag(μ, 0.88) for μ at ±1 and beside them, and a complex pair of modulus r.
+    #[test]
+    fn the_neutral_band_is_tau_wide_on_both_sides_of_the_circle_at_plus_and_minus_one() {
+        let tau = 1e-6;
+        let diag = |mu: f64| [[mu, 0.0], [0.0, 0.88]];
+        for (mu, class) in [
+            (1.0, Stability::Neutral),
+            (1.0 + 0.9 * tau, Stability::Neutral),
+            (1.0 - 0.9 * tau, Stability::Neutral),
+            (1.0 + 1.1 * tau, Stability::Unstable),
+            (1.0 - 1.1 * tau, Stability::Stable),
+            (-1.0 - 0.9 * tau, Stability::Neutral),
+            (-1.0 - 1.1 * tau, Stability::Unstable),
+            (-1.0 + 1.1 * tau, Stability::Stable),
+        ] {
+            assert_eq!(Stability::of(diag(mu), tau), class, "μ = {mu}");
+        }
+        let pair = |r: f64| [[r * 0.6, -r * 0.8], [r * 0.8, r * 0.6]];
+        assert_eq!(Stability::of(pair(1.0 - 0.5 * tau), tau), Stability::Neutral);
+        assert_eq!(Stability::of(pair(1.0 - 2.0 * tau), tau), Stability::Stable);
+    }
+
+    #[test]
+    fn a_stretch_takes_the_class_of_its_non_neutral_end() {
+        use Stability::*;
+        assert_eq!(Stable.segment(Neutral), Stable);
+        assert_eq!(Neutral.segment(Unstable), Unstable);
+        assert_eq!(Neutral.segment(Neutral), Neutral);
+        assert_eq!(Stable.segment(Unstable), Unstable);
+        assert_eq!(Unstable.segment(Stable), Unstable);
+        assert_eq!(Stable.segment(Stable), Stable);
     }
 }

@@ -36,7 +36,7 @@ use super::arclength::{
     COLLAPSE_GAP, Direction, End, Point, Vec3, divisor_gap, follow, tangent, unknowns,
 };
 use super::bifurcation::{Kind, switch_at_period_doubling};
-use super::floquet::{is_stable, liouville_error, multipliers};
+use super::floquet::{Stability, liouville_error, multipliers};
 use super::settings::FrfSettings;
 use super::shooting::{ForcedSystem, Orbit, refine};
 use crate::dynamics::ode::State;
@@ -102,8 +102,9 @@ pub struct FrfPoint {
     pub max: f64,
     pub min: f64,
     pub mean: f64,
-    /// Both multipliers inside the unit circle.
-    pub stable: bool,
+    /// Where the multipliers lie against the unit circle, with the band of
+    /// [`FrfSettings::neutral_tolerance`].
+    pub stability: Stability,
     /// Floquet multipliers (re, im), the larger modulus first.
     pub multipliers: [[f64; 2]; 2],
     /// (x̄, x̄') at mesh phase 0.
@@ -199,7 +200,7 @@ pub struct AtOrbit {
     pub max: f64,
     pub min: f64,
     pub mean: f64,
-    pub stable: bool,
+    pub stability: Stability,
     pub multipliers: [[f64; 2]; 2],
     pub poincare: State,
 }
@@ -632,7 +633,7 @@ fn sig(v: f64) -> String {
 }
 
 /// The output form of a point.
-fn frf_point<S: ForcedSystem>(system: &S, p: &Point) -> FrfPoint {
+fn frf_point<S: ForcedSystem>(system: &S, s: &FrfSettings, p: &Point) -> FrfPoint {
     let o = &p.orbit;
     FrfPoint {
         rpm: system.rpm(o.omega),
@@ -641,7 +642,7 @@ fn frf_point<S: ForcedSystem>(system: &S, p: &Point) -> FrfPoint {
         max: o.map.max,
         min: o.map.min,
         mean: o.map.mean,
-        stable: is_stable(o.map.monodromy),
+        stability: Stability::of(o.map.monodromy, s.neutral_tolerance()),
         multipliers: multipliers(o.map.monodromy),
         poincare: o.point(),
         bifurcation: p.event,
@@ -756,7 +757,7 @@ fn finish<S: ForcedSystem>(b: Builder<'_, S>, at_omega: &[f64]) -> Frf {
             period: br.period,
             start: br.start,
             ends: br.ends.clone(),
-            points: br.points.iter().map(|p| frf_point(system, p)).collect(),
+            points: br.points.iter().map(|p| frf_point(system, s, p)).collect(),
         })
         .collect();
     let at: Vec<AtSpeed> = at_omega
@@ -823,7 +824,7 @@ fn orbits_at<S: ForcedSystem>(
                 max: o.map.max,
                 min: o.map.min,
                 mean: o.map.mean,
-                stable: is_stable(o.map.monodromy),
+                stability: Stability::of(o.map.monodromy, s.neutral_tolerance()),
                 multipliers: multipliers(o.map.monodromy),
                 poincare: o.point(),
             });
@@ -847,8 +848,12 @@ impl Frf {
     }
 
     /// At each speed of `rpm`, the largest RMS among the stable orbits of the computed
-    /// branches: on every segment between two stable points that spans the speed, the RMS
-    /// interpolated linearly in speed. `None` where no stable orbit crosses the speed.
+    /// branches: on every stable segment that spans the speed ([`Stability::segment`]: two
+    /// stable points, or a stable and a neutral one, which ends a stable stretch at its
+    /// bifurcation), the RMS interpolated linearly in speed. A stretch of neutral points is no
+    /// attractor and is left out: the orbits of a linear regime's period-doubled family at one
+    /// speed, which span no speed of a grid but its own. `None` where no stable orbit crosses
+    /// the speed.
     pub fn worst_stable(&self, rpm: &[f64]) -> Vec<Option<f64>> {
         rpm.iter()
             .map(|&r| {
@@ -857,7 +862,8 @@ impl Frf {
                     for w in b.points.windows(2) {
                         let (p, q) = (&w[0], &w[1]);
                         let (lo, hi) = (p.rpm.min(q.rpm), p.rpm.max(q.rpm));
-                        if !(p.stable && q.stable) || r < lo || r > hi {
+                        let stable = p.stability.segment(q.stability) == Stability::Stable;
+                        if !stable || r < lo || r > hi {
                             continue;
                         }
                         let rms = if hi > lo {

@@ -7,7 +7,8 @@
 //! * [`shooting`]: the map Pⁿ of n mesh periods on the Poincaré section at phase 0, integrated
 //!   by RADAU5 with the variational equations for M = ∂Pⁿ/∂x and ∂Pⁿ/∂Ω alongside (exact
 //!   Jacobian, internal numerical differentiation), and Newton's method on Pⁿ(x) − x = 0;
-//! * [`floquet`]: multipliers, stability, the fold / period-doubling / Neimark–Sacker test
+//! * [`floquet`]: multipliers, stability (stable, neutral within a band of the unit circle,
+//!   unstable), the fold / period-doubling / Neimark–Sacker test
 //!   functions and Liouville's check det M = e^{−2nζT};
 //! * `arclength`: pseudo-arclength continuation in Ω through folds, with an adaptive step;
 //! * [`bifurcation`]: location of the bifurcations by regula falsi along the step, and the switch
@@ -38,6 +39,7 @@ mod settings;
 pub mod shooting;
 
 pub use bifurcation::Kind as BifurcationKind;
+pub use floquet::Stability;
 pub use frf::{
     AtOrbit, AtSpeed, Bifurcation, BranchEnd, EndKind, Frf, FrfBranch, FrfFailure, FrfPoint, Seed,
     SeedCounts, Source, Start, frequency_response, gear_frf, seeds_of, worst_stable_mean,

@@ -138,6 +138,25 @@ impl FrfSettings {
         Ok(())
     }
 
+    /// τ, the half-width of the band around the unit circle within which an orbit's largest
+    /// multiplier modulus counts as 1 ([`Stability::Neutral`](super::floquet::Stability)):
+    /// τ = 10·max(newton_tol, liouville_target).
+    ///
+    /// Why these two: a computed multiplier carries the integration error of M, whose relative
+    /// size is what `liouville_target` aims at per map (and the Liouville check measures), and
+    /// the error of the orbit it belongs to, which Newton leaves below `newton_tol` and which
+    /// moves μ by |∂μ/∂x|·δx, of order one where the contact's stiffness does not change along
+    /// the orbit. The factor 10 covers the eigenvalue's condition (1/|μ₁ − μ₂| ≤ 10 for the
+    /// paper's pair, μ₂ ≈ 0.88 on the period-doubled families). Measured on case A at 470 N m
+    /// with the defaults (τ = 10⁻⁶): the vertical period-2 families at the period doublings
+    /// of 19 451 and 21 153 rpm have |μ − 1| ≤ 1.3·10⁻⁸, and the first orbit off them
+    /// (contact just lost) 9.7·10⁻⁶. A band this narrow is also below anything a sweep can
+    /// see: |μ| = 1 ± 10⁻⁶ changes a perturbation by a factor e in 10⁶ map periods, against
+    /// the sweeps' at most 3000.
+    pub fn neutral_tolerance(&self) -> f64 {
+        10.0 * self.newton_tol.max(self.liouville_target)
+    }
+
     pub fn integrator(&self) -> IntegratorSettings {
         IntegratorSettings {
             rtol: self.rtol,

@@ -105,7 +105,7 @@ fn linear_oscillator_branch_matches_its_closed_form_to_1e_6() {
         ];
         worst = worst.max((p.rms / rms - 1.0).abs());
         assert!((p.mean - 11.0).abs() < 1e-8, "mean {}", p.mean);
-        assert!(p.stable);
+        assert_eq!(p.stability, Stability::Stable);
         for m in p.multipliers {
             let gap = (m[0] - mu[0]).hypot(m[1].abs() - mu[1]);
             assert!(gap < 1e-6, "Ω = {w}: multiplier {m:?}, exact {mu:?}");
@@ -217,10 +217,10 @@ fn duffing_folds_and_backbone_match_harmonic_balance_within_its_error() {
     for p in points {
         let w = p.mesh_frequency_ratio;
         if w < lo - 1e-3 || w > hi + 1e-3 {
-            assert!(p.stable, "Ω = {w} outside the folds");
+            assert_eq!(p.stability, Stability::Stable, "Ω = {w} outside the folds");
         }
     }
-    assert!(points.iter().any(|p| !p.stable));
+    assert!(points.iter().any(|p| p.stability == Stability::Unstable));
     assert!(frf.liouville_max_rel_error < 1e-8);
 }
 
@@ -270,7 +270,7 @@ fn multipliers_match_a_finite_difference_monodromy_of_rk4() {
             );
             checked += 1;
             contact_loss += usize::from(p.min < 1.0);
-            unstable += usize::from(!p.stable);
+            unstable += usize::from(p.stability == Stability::Unstable);
             doubled += usize::from(b.period == 2);
         }
     }
