@@ -5,7 +5,7 @@
 //! the worst-stable objective beside the perturbed-start one.
 
 use crate::dynamics::Sweep;
-use crate::dynamics::continuation::{BifurcationKind, EndKind, Frf, FrfPoint, Stability};
+use crate::dynamics::continuation::{BifurcationKind, EndKind, Frf, FrfPoint, Source, Stability};
 use crate::report::{Axis, Dash, Figure, Marker, PALETTE, Section, Series, Table};
 use crate::study::{CaseProfile, ObjectiveKind};
 
@@ -147,6 +147,102 @@ fn runs(frf: &Frf) -> Vec<Run> {
     runs
 }
 
+/// Marks at the mesh frequency ratios Ω = ω_m/ω_n of 1/3, 1/2, 1 and 2 (the superharmonic,
+/// primary and parametric resonances of the linear system) on the speed axis: rpm = Ω·(rpm/Ω)
+/// of any computed point.
+fn ratio_marks(frf: &Frf) -> Vec<(f64, String)> {
+    let Some(p) = frf.branches.iter().flat_map(|b| &b.points).next() else {
+        return vec![];
+    };
+    let per_ratio = p.rpm / p.mesh_frequency_ratio;
+    [(1.0 / 3.0, "1/3"), (0.5, "1/2"), (1.0, "1"), (2.0, "2")]
+        .into_iter()
+        .map(|(omega, label)| (omega * per_ratio, label.to_string()))
+        .collect()
+}
+
+/// The parametric instability regions of the period-1 response: speed stretches between two
+/// consecutive period doublings of a period-1 branch over which its orbit has a multiplier
+/// below −1 (Mathieu's instability tongues of the linear regime, at Ω near 2/k, k = 1, 2, …;
+/// Nayfeh & Mook, *Nonlinear Oscillations*, 1979, 5.4): (rpm from, rpm to, Ω from, Ω to).
+fn parametric_regions(frf: &Frf) -> Vec<(f64, f64, f64, f64)> {
+    let mut out = vec![];
+    for b in frf.branches.iter().filter(|b| b.period == 1) {
+        let doublings: Vec<usize> = (0..b.points.len())
+            .filter(|&i| b.points[i].bifurcation == Some(BifurcationKind::PeriodDoubling))
+            .collect();
+        for w in doublings.windows(2) {
+            let inside = &b.points[w[0] + 1..w[1]];
+            let flipped = !inside.is_empty()
+                && inside.iter().all(|p| {
+                    p.stability == Stability::Unstable
+                        && p.multipliers.iter().any(|m| m[1] == 0.0 && m[0] < -1.0)
+                });
+            if flipped {
+                let (p, q) = (&b.points[w[0]], &b.points[w[1]]);
+                let (a, c) = if p.rpm <= q.rpm { (p, q) } else { (q, p) };
+                out.push((a.rpm, c.rpm, a.mesh_frequency_ratio, c.mesh_frequency_ratio));
+            }
+        }
+    }
+    out.sort_by(|a, b| a.0.total_cmp(&b.0));
+    out
+}
+
+/// The sentence naming each parametric instability region ([`parametric_regions`]) and its
+/// tongue: the k whose Ω = 2/k is nearest (in ratio) to the region's middle.
+fn parametric_text(frf: &Frf) -> String {
+    let regions = parametric_regions(frf);
+    if regions.is_empty() {
+        return String::new();
+    }
+    let named: Vec<String> = regions
+        .iter()
+        .map(|&(a, c, wa, wc)| {
+            let middle = (wa * wc).sqrt();
+            let k = (1..=6)
+                .min_by(|&i, &j| {
+                    let d = |k: u32| (middle * k as f64 / 2.0).ln().abs();
+                    d(i).total_cmp(&d(j))
+                })
+                .expect("six orders");
+            let tongue = if k == 1 {
+                "the principal parametric instability, near Ω = 2".to_string()
+            } else {
+                format!("the parametric instability of order {k}, near Ω = 2/{k}")
+            };
+            format!(
+                "{}–{} rpm (Ω = {}–{}: {tongue})",
+                sig(a, 5),
+                sig(c, 5),
+                sig(wa, 4),
+                sig(wc, 4)
+            )
+        })
+        .collect();
+    let mut text = format!(
+        " The period-1 response is parametrically unstable (a multiplier below −1) between \
+         the period doublings that bound {}: {}.",
+        if regions.len() == 1 {
+            "a region"
+        } else {
+            "each region"
+        },
+        and_list(&named)
+    );
+    let neutral_start = frf.branches.iter().any(|b| {
+        b.start.source == Source::PeriodDoubling
+            && b.points.first().map(|p| p.stability) == Some(Stability::Neutral)
+    });
+    if neutral_start {
+        text += " Where the period-1 orbit is in the linear regime, the period-2 branch of such \
+                 a period doubling starts as a family of neutral orbits at one speed (multiplier \
+                 1: the period-2 map is linear while contact holds), drawn dotted, until contact \
+                 is lost.";
+    }
+    text
+}
+
 /// How a stretch of each class is drawn: stable solid and wide, unstable dashed, neutral
 /// dotted (a vertical family at one speed: a dotted line there is distinct from both).
 fn class_style(class: Stability) -> (Dash, u32) {
@@ -193,7 +289,7 @@ fn load_figure(
     let mut f = Figure::new(
         id.clone(),
         format!("Frequency response, case {name}, {}", doc.load_label(load)),
-        speed_axis(),
+        speed_axis().marks("Ω", ratio_marks(frf)),
         Axis::new("RMS of x̄ = DTE/b", "").log().range(lo, hi),
     );
     // One series per stretch of one class; the legend names each period once (on a stable
@@ -262,13 +358,17 @@ fn load_figure(
         "Case {name} at {}: the periodic orbits computed by shooting and pseudo-arclength \
          continuation in speed, their RMS of x̄ against pinion speed, coloured by period in mesh \
          periods; solid where stable (both Floquet multipliers inside the unit circle), dashed \
-         where unstable. Triangles mark folds (a multiplier at +1: a branch turns back), \
+         where unstable, dotted where neutral (the largest multiplier modulus within {} of 1, \
+         the accuracy of the computed multipliers: the vertical families of orbits at one speed \
+         that the period doublings of the linear regime start). Triangles mark folds (a multiplier at +1: a branch turns back), \
          squares period doublings (a multiplier at −1). The grey crosses are the perturbed-start \
          sweep: each periodic one lies on a stable branch. Branches end at the speed range, \
          where they close on themselves or rejoin another, or where the amplitude exceeds {} \
          half backlashes (the model's range); the RMS axis is logarithmic and cuts off the \
-         unstable parts beyond the stable responses.",
+         unstable parts beyond the stable responses. The marks Ω on the top edge give the mesh \
+         frequency ratio Ω = ω_m/ω_n.",
         doc.load_label(load),
+        sig(frf.settings.neutral_tolerance(), 1),
         sig(max_amplitude, 2)
     ));
     let text = load_text(&id, frf, perturbed);
@@ -306,14 +406,24 @@ fn load_text(id: &str, frf: &Frf, perturbed: Option<&Sweep>) -> String {
     }
     let j = jumps(frf);
     let list = |up: bool| -> Vec<String> {
-        let mut v: Vec<String> = j
-            .iter()
-            .filter(|x| x.2 == up)
-            .map(|(r, k, _)| format!("{} rpm ({})", sig(*r, 4), kind_text(*k)))
-            .collect();
-        // A vertical stretch (a period doubling of a linear regime) folds twice at one speed.
-        v.dedup();
-        v
+        // One entry per speed as printed, naming every bifurcation left there (a period
+        // doubling of the linear regime and the fold where its doubled branch turns back lie
+        // within a hundredth of an rpm).
+        let mut v: Vec<(String, Vec<&str>)> = vec![];
+        for (r, k, _) in j.iter().filter(|x| x.2 == up) {
+            let speed = sig(*r, 4);
+            match v.last_mut() {
+                Some((s, kinds)) if *s == speed => {
+                    if !kinds.contains(&kind_text(*k)) {
+                        kinds.push(kind_text(*k));
+                    }
+                }
+                _ => v.push((speed, vec![kind_text(*k)])),
+            }
+        }
+        v.into_iter()
+            .map(|(speed, kinds)| format!("{speed} rpm ({})", kinds.join(" and ")))
+            .collect()
     };
     let (up, down) = (list(true), list(false));
     if !up.is_empty() || !down.is_empty() {
@@ -331,6 +441,7 @@ fn load_text(id: &str, frf: &Frf, perturbed: Option<&Sweep>) -> String {
             }
         );
     }
+    text += &parametric_text(frf);
     let grid: Vec<f64> = (0..=400)
         .map(|i| frf.rpm_min + (frf.rpm_max - frf.rpm_min) * i as f64 / 400.0)
         .collect();

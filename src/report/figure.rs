@@ -270,6 +270,19 @@ pub struct Axis {
     pub pad: Option<bool>,
     /// Whether ticks sit only on integers (harmonic orders, generations).
     pub integer_ticks: bool,
+    /// Labelled marks on the opposite edge of the frame (the top one for x): a second scale at
+    /// a few values, e.g. the mesh frequency ratio over a speed axis.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub marks: Option<Marks>,
+}
+
+/// A second scale at a few values of an axis ([`Axis::marks`]): its title, printed beside the
+/// frame's corner, and the marks, (value on the axis, label). Marks outside the range are not
+/// drawn.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Marks {
+    pub title: String,
+    pub at: Vec<(f64, String)>,
 }
 
 impl Axis {
@@ -283,6 +296,7 @@ impl Axis {
             include_zero: false,
             pad: None,
             integer_ticks: false,
+            marks: None,
         }
     }
 
@@ -313,6 +327,15 @@ impl Axis {
     /// Puts ticks on integers only.
     pub fn integer_ticks(mut self) -> Self {
         self.integer_ticks = true;
+        self
+    }
+
+    /// Adds labelled marks on the opposite edge ([`Axis::marks`]).
+    pub fn marks(mut self, title: impl Into<String>, at: Vec<(f64, String)>) -> Self {
+        self.marks = Some(Marks {
+            title: title.into(),
+            at,
+        });
         self
     }
 

@@ -493,8 +493,20 @@ impl Layout {
             .size
             .0
             .saturating_sub(MARGIN + self.right_margin + self.y_area);
-        let h = fig.size.1.saturating_sub(2 * MARGIN + self.x_area);
+        let h = fig
+            .size
+            .1
+            .saturating_sub(MARGIN + top_margin(fig) + self.x_area);
         (f64::from(w.max(1)), f64::from(h.max(1)))
+    }
+}
+
+/// The margin above the frame: room for the labels of the x axis's marks when it has some.
+fn top_margin(fig: &Figure) -> u32 {
+    if fig.x.marks.is_none() {
+        MARGIN
+    } else {
+        MARGIN + TICK_PX as u32 + 6
     }
 }
 
@@ -957,6 +969,7 @@ fn draw_chart(
 ) -> DrawResult<()> {
     let mut chart: Chart = ChartBuilder::on(root)
         .margin(MARGIN)
+        .margin_top(top_margin(fig))
         .margin_right(l.right_margin)
         .x_label_area_size(l.x_area)
         .y_label_area_size(l.y_area)
@@ -1006,6 +1019,7 @@ fn draw_chart(
         ],
         BLACK.stroke_width(1),
     )))?;
+    draw_x_marks(&chart, root, fig, l)?;
 
     if l.legend != LegendPosition::Hidden {
         let entries = legend_entries(fig, &styles, &band_colors);
@@ -1147,6 +1161,41 @@ fn draw_legend_box(
             (gx + LEGEND_GLYPH + LEGEND_GAP, y),
             style.clone(),
         ))?;
+    }
+    Ok(())
+}
+
+/// The x axis's marks: a tick down from the frame's top edge and its label above it, their
+/// title left of the first.
+fn draw_x_marks(
+    chart: &Chart,
+    root: &DrawingArea<SVGBackend<'_>, Shift>,
+    fig: &Figure,
+    l: &Layout,
+) -> DrawResult<()> {
+    use plotters::style::text_anchor::{HPos, Pos, VPos};
+    let Some(marks) = &fig.x.marks else {
+        return Ok(());
+    };
+    let style = font(TICK_PX).pos(Pos::new(HPos::Center, VPos::Bottom));
+    // The title right-aligned at the frame's top-left corner, over the y axis's labels.
+    let (x0, y0) = chart.backend_coord(&(l.x.low, l.y.high));
+    root.draw(&Text::new(
+        marks.title.clone(),
+        (x0 - 6, y0 - 3),
+        font(TICK_PX).pos(Pos::new(HPos::Right, VPos::Bottom)),
+    ))?;
+    for (v, label) in &marks.at {
+        let t = to_plot(l.x.scale, *v);
+        if !(t >= l.x.low && t <= l.x.high) {
+            continue;
+        }
+        let (px, py) = chart.backend_coord(&(t, l.y.high));
+        root.draw(&PathElement::new(
+            vec![(px, py), (px, py + 6)],
+            BLACK.stroke_width(1),
+        ))?;
+        root.draw(&Text::new(label.clone(), (px, py - 3), style.clone()))?;
     }
     Ok(())
 }
