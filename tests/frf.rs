@@ -213,6 +213,67 @@ fn both_period_doublings_of_a_bubble_get_its_doubled_branch() {
     );
 }
 
+/// Issue 21: at 470 N m the period-2 branches born at the period doublings of 19 451 and
+/// 21 153 rpm (the bounds of the principal parametric instability) start as vertical families
+/// of orbits at one speed, where the period-2 map is linear and the multiplier is 1. Every
+/// point of them while contact holds (min x̄ − 1 beyond the contact layer, 20/λb, as in the
+/// unit tests' grazing test) is neutral, none stable or unstable. Measured: 6 and 8 points,
+/// |μ| − 1 within 1.2·10⁻⁸ and 1.3·10⁻⁸ of 0 (τ = 10⁻⁶). The next orbit, in the contact
+/// layer at the same speed to 10⁻⁶ rpm, is still neutral at 19 451 rpm and unstable at
+/// 21 153 rpm (|μ| = 1 + 9.7·10⁻⁶), where the branch leaves the family. And no bifurcation is listed twice (same kind and branch within 10⁻⁶ of the speed)
+/// at 470 and 310.2 N m: the ends of the families once gave spurious folds beside the real
+/// ones (19 195 and 6614.6 rpm at 310.2 N m).
+#[test]
+fn case_a_period_doubled_families_are_neutral_and_no_bifurcation_is_listed_twice() {
+    for load in [0, 1] {
+        let (_, _, frf, mesh) = case_a(load);
+        for (i, a) in frf.bifurcations.iter().enumerate() {
+            for b in &frf.bifurcations[i + 1..] {
+                assert!(
+                    a.kind != b.kind || a.branch != b.branch || (a.rpm - b.rpm).abs() > 1e-6 * a.rpm,
+                    "load {load}: {:?} at {} rpm listed twice on branch {} ({} rpm)",
+                    a.kind,
+                    a.rpm,
+                    a.branch,
+                    b.rpm
+                );
+            }
+        }
+        if load != 0 {
+            continue;
+        }
+        for at in [19451.0, 21153.0] {
+            let b = frf
+                .branches
+                .iter()
+                .find(|b| {
+                    b.period == 2
+                        && b.start.parent.is_some()
+                        && (b.start.rpm - at).abs() < 1.0
+                })
+                .unwrap_or_else(|| panic!("no period-2 branch from {at} rpm"));
+            let family: Vec<_> = b
+                .points
+                .iter()
+                .take_while(|p| {
+                    (p.rpm - b.start.rpm).abs() <= 1e-6 * at
+                        && (p.min - 1.0) * mesh.lambda_b >= 20.0
+                })
+                .collect();
+            assert!(family.len() >= 5, "{at} rpm: {} points", family.len());
+            for p in &family {
+                assert_eq!(
+                    p.stability,
+                    Stability::Neutral,
+                    "{at} rpm, RMS {}: multipliers {:?}",
+                    p.rms,
+                    p.multipliers
+                );
+            }
+        }
+    }
+}
+
 /// The stable stretch of branch `b` from the orbit at (rpm, rms) towards the speed `towards`:
 /// its points (rpm, rms) in that direction, and where it ends before `towards` (rpm and kind of
 /// the first point that is a bifurcation or unstable), `None` if it gets there stably.

@@ -1356,6 +1356,30 @@ mod tests {
         assert!(box_x > frame_right, "{box_x} {frame_right}");
     }
 
+    /// Marks in range are drawn with their labels above the frame, the one outside is not,
+    /// and the plot gives up the labels' height.
+    #[test]
+    fn x_marks_in_range_are_labelled_above_the_frame() {
+        let axis = |name: &str| Axis::new(name, "").range(0.0, 10.0);
+        let plain = Figure::new("f", "t", axis("x"), axis("y"))
+            .with_series(Series::line("a", vec![(0.0, 0.0), (10.0, 10.0)]));
+        let at = vec![(2.5, "first".into()), (7.5, "second".into()), (12.0, "outside".into())];
+        let marked = Figure {
+            x: axis("x").marks("ratio", at),
+            ..plain.clone()
+        };
+        let svg = marked.to_svg().unwrap();
+        for label in ["ratio", "first", "second"] {
+            assert!(svg.contains(&format!("\n{label}\n")), "{label} missing");
+        }
+        assert!(!svg.contains("outside"));
+        let (l0, l1) = (Layout::new(&plain), Layout::new(&marked));
+        assert_eq!(
+            l1.plot_pixels(&marked).1,
+            l0.plot_pixels(&plain).1 - f64::from(TICK_PX as u32 + 6)
+        );
+    }
+
     #[test]
     fn tick_labels_share_decimals_and_snap_negative_zero() {
         let labels = format_ticks(&[-0.5, -1e-17, 0.5, 1.0], Scale::Linear);
