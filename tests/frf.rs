@@ -63,7 +63,11 @@ fn on_branch_within(frf: &Frf, i: usize, n: u32, rms: f64, tol: f64) -> Option<(
     frf.at[i]
         .orbits
         .iter()
-        .find(|o| o.stability == Stability::Stable && n.is_multiple_of(o.period) && (o.rms - rms).abs() <= tol * rms)
+        .find(|o| {
+            o.stability == Stability::Stable
+                && n.is_multiple_of(o.period)
+                && (o.rms - rms).abs() <= tol * rms
+        })
         .map(|o| (o.branch, o.period))
 }
 
@@ -230,7 +234,9 @@ fn case_a_period_doubled_families_are_neutral_and_no_bifurcation_is_listed_twice
         for (i, a) in frf.bifurcations.iter().enumerate() {
             for b in &frf.bifurcations[i + 1..] {
                 assert!(
-                    a.kind != b.kind || a.branch != b.branch || (a.rpm - b.rpm).abs() > 1e-6 * a.rpm,
+                    a.kind != b.kind
+                        || a.branch != b.branch
+                        || (a.rpm - b.rpm).abs() > 1e-6 * a.rpm,
                     "load {load}: {:?} at {} rpm listed twice on branch {} ({} rpm)",
                     a.kind,
                     a.rpm,
@@ -247,9 +253,7 @@ fn case_a_period_doubled_families_are_neutral_and_no_bifurcation_is_listed_twice
                 .branches
                 .iter()
                 .find(|b| {
-                    b.period == 2
-                        && b.start.parent.is_some()
-                        && (b.start.rpm - at).abs() < 1.0
+                    b.period == 2 && b.start.parent.is_some() && (b.start.rpm - at).abs() < 1.0
                 })
                 .unwrap_or_else(|| panic!("no period-2 branch from {at} rpm"));
             let family: Vec<_> = b
@@ -426,7 +430,9 @@ fn check_jumps(
             state = resp.end_state;
             let on = on_path(&path, r).is_some()
                 && at_r.orbits.iter().any(|o| {
-                    o.branch == b && o.stability == Stability::Stable && (o.rms - resp.rms).abs() <= 0.05 * resp.rms
+                    o.branch == b
+                        && o.stability == Stability::Stable
+                        && (o.rms - resp.rms).abs() <= 0.05 * resp.rms
                 });
             if !on {
                 jump = Some((last, r));

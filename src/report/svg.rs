@@ -1363,7 +1363,11 @@ mod tests {
         let axis = |name: &str| Axis::new(name, "").range(0.0, 10.0);
         let plain = Figure::new("f", "t", axis("x"), axis("y"))
             .with_series(Series::line("a", vec![(0.0, 0.0), (10.0, 10.0)]));
-        let at = vec![(2.5, "first".into()), (7.5, "second".into()), (12.0, "outside".into())];
+        let at = vec![
+            (2.5, "first".into()),
+            (7.5, "second".into()),
+            (12.0, "outside".into()),
+        ];
         let marked = Figure {
             x: axis("x").marks("ratio", at),
             ..plain.clone()

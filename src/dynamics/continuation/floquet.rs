@@ -204,7 +204,10 @@ mod tests {
             assert_eq!(Stability::of(diag(mu), tau), class, "μ = {mu}");
         }
         let pair = |r: f64| [[r * 0.6, -r * 0.8], [r * 0.8, r * 0.6]];
-        assert_eq!(Stability::of(pair(1.0 - 0.5 * tau), tau), Stability::Neutral);
+        assert_eq!(
+            Stability::of(pair(1.0 - 0.5 * tau), tau),
+            Stability::Neutral
+        );
         assert_eq!(Stability::of(pair(1.0 - 2.0 * tau), tau), Stability::Stable);
     }
 
