@@ -263,18 +263,43 @@ fn analysis(target: Target) -> (PathBuf, spurlab::cli::AnalysisOptions) {
     (target.study, options)
 }
 
-fn print_json(value: &impl serde::Serialize) {
-    println!(
-        "{}",
-        serde_json::to_string_pretty(value).expect("JSON prints")
-    );
+/// Writes `text` to stdout. A reader that went away (`spurlab geometry … | head -c1`) is no
+/// error: the rest is not wanted, and the command ends quietly with its own status. Any other
+/// write error (a full disk) is one, exit status 1.
+fn emit(text: &str) -> spurlab::Result<()> {
+    use std::io::Write;
+    let mut stdout = std::io::stdout().lock();
+    match stdout
+        .write_all(text.as_bytes())
+        .and_then(|()| stdout.flush())
+    {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(spurlab::Error::Stage {
+            stage: "output",
+            message: format!("writing to standard output: {e}"),
+        }),
+        _ => Ok(()),
+    }
+}
+
+/// Writes a line to stderr, ignoring a closed stderr: there is no one left to tell.
+fn note(text: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "{text}");
+}
+
+fn print_json(value: &impl serde::Serialize) -> spurlab::Result<()> {
+    let text = serde_json::to_string_pretty(value).map_err(|e| spurlab::Error::Stage {
+        stage: "output",
+        message: format!("encoding JSON: {e}"),
+    })?;
+    emit(&format!("{text}\n"))
 }
 
 fn main() -> ExitCode {
     match dispatch(Cli::parse().command) {
         Ok(code) => ExitCode::from(code),
         Err(e) => {
-            eprintln!("error: {e:#}");
+            note(&format!("error: {e:#}"));
             ExitCode::from(e.exit_code() as u8)
         }
     }
@@ -285,9 +310,9 @@ fn dispatch(command: Command) -> spurlab::Result<u8> {
     match command {
         Command::Check { study } => {
             let (summary, warnings) = spurlab::cli::check(&study)?;
-            print!("{summary}");
+            emit(&summary)?;
             for w in warnings {
-                eprintln!("warning: {w}");
+                note(&format!("warning: {w}"));
             }
         }
         Command::Init {
@@ -330,17 +355,13 @@ fn dispatch(command: Command) -> spurlab::Result<u8> {
                 torque_nm: torque,
             };
             spurlab::cli::init(&study, &pair, force)?;
-            eprintln!("wrote {}", study.display());
+            note(&format!("wrote {}", study.display()));
         }
         Command::Geometry { study, json: true } => {
-            let value = spurlab::cli::geometry_json(&study)?;
-            println!(
-                "{}",
-                serde_json::to_string_pretty(&value).expect("JSON prints")
-            );
+            print_json(&spurlab::cli::geometry_json(&study)?)?;
         }
         Command::Geometry { study, json: false } => {
-            print!("{}", spurlab::cli::geometry_text(&study)?);
+            emit(&spurlab::cli::geometry_text(&study)?)?;
         }
         Command::Run {
             study,
@@ -363,7 +384,7 @@ fn dispatch(command: Command) -> spurlab::Result<u8> {
                 Some(spec) => spurlab::archive::run_shard(&study, &options, spec)?.out,
                 None => spurlab::archive::run(&study, &options)?.out,
             };
-            eprintln!("wrote {}", out.display());
+            note(&format!("wrote {}", out.display()));
         }
         Command::Merge {
             parts,
@@ -378,7 +399,7 @@ fn dispatch(command: Command) -> spurlab::Result<u8> {
                 progress: None,
             };
             let outcome = spurlab::archive::merge(&parts, &options)?;
-            eprintln!("wrote {}", outcome.out.display());
+            note(&format!("wrote {}", outcome.out.display()));
         }
         Command::Slurm {
             study,
@@ -403,19 +424,19 @@ fn dispatch(command: Command) -> spurlab::Result<u8> {
                 cache,
             };
             let job = spurlab::slurm::write_job(&study, &options)?;
-            println!(
-                "wrote {} (submit with {})",
+            emit(&format!(
+                "wrote {} (submit with {})\n",
                 job.dir.display(),
                 job.submit_script.display()
-            );
+            ))?;
             if submit {
                 let ids = spurlab::slurm::submit(&job)?;
-                println!(
-                    "array job {}: {shards} shards; merge job {}: {} after all shards succeed",
+                emit(&format!(
+                    "array job {}: {shards} shards; merge job {}: {} after all shards succeed\n",
                     ids.array,
                     ids.merge,
                     job.out.display()
-                );
+                ))?;
             }
         }
         Command::Ste {
@@ -431,7 +452,7 @@ fn dispatch(command: Command) -> spurlab::Result<u8> {
                 Mesh::Default => spurlab::fe::MeshLevel::Default,
                 Mesh::Fine => spurlab::fe::MeshLevel::Fine,
             });
-            print_json(&spurlab::cli::ste(&study, &options)?);
+            print_json(&spurlab::cli::ste(&study, &options)?)?;
         }
         Command::Sweep {
             target,
@@ -442,7 +463,7 @@ fn dispatch(command: Command) -> spurlab::Result<u8> {
             let (study, mut options) = analysis(target);
             options.speeds = speeds;
             options.continuation = continuation;
-            print_json(&spurlab::cli::sweep(&study, &options)?);
+            print_json(&spurlab::cli::sweep(&study, &options)?)?;
         }
         Command::Frf {
             target,
@@ -456,7 +477,7 @@ fn dispatch(command: Command) -> spurlab::Result<u8> {
                 &study,
                 &options,
                 &at.unwrap_or_default(),
-            )?);
+            )?)?;
         }
         Command::Diff {
             old,
@@ -470,14 +491,14 @@ fn dispatch(command: Command) -> spurlab::Result<u8> {
             let diff = spurlab::cli::diff(&old, &new, rtol, atol)?;
             if let Some(dir) = &report {
                 spurlab::cli::diff_page(&diff, dir)?;
-                eprintln!("wrote {}", dir.display());
+                note(&format!("wrote {}", dir.display()));
             }
             if full {
-                print!("{}", diff.full_text());
+                emit(&diff.full_text())?;
             } else if json {
-                print!("{}", diff.summary.to_json());
+                emit(&diff.summary.to_json())?;
             } else {
-                print!("{}", diff.summary.to_text());
+                emit(&diff.summary.to_text())?;
             }
             return Ok(diff.exit_code() as u8);
         }
@@ -498,7 +519,7 @@ fn dispatch(command: Command) -> spurlab::Result<u8> {
             let tolerance =
                 spurlab::cli::tolerance(spurlab::report::Tolerance::exact(), rtol, atol);
             let r = spurlab::archive::reproduce(&archive, &options, tolerance)?;
-            print!("{}", r.to_text());
+            emit(&r.to_text())?;
             return Ok(r.exit_code() as u8);
         }
     }

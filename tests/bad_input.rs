@@ -406,7 +406,7 @@ fn fewer_than_two_tolerance_samples_are_rejected() {
     rejects(
         "quantile_samples",
         &text,
-        &["objectives.ste_h7_loads_p90.quantile.samples", "at least 2"],
+        &["objectives.ste_h7_loads_p90.quantile.samples", "2..=100000"],
     );
 }
 
@@ -825,4 +825,94 @@ fn files_that_are_not_regular_files_are_refused_before_reading() {
     let big = dir.join("big.yaml");
     std::fs::write(&big, format!("name: x\n#{}\n", "x".repeat(2 << 20))).unwrap();
     refused(&["check", s(&big)], &["bytes, more than"]);
+}
+
+#[test]
+fn physically_absurd_values_are_refused_with_their_range() {
+    let paper = crate::util::paper_text();
+    let first = |from: &str, to: &str| paper.replacen(from, to, 1);
+    rejects(
+        "youngs_1e300",
+        &first("youngs_modulus_mpa: 206000", "youngs_modulus_mpa: 1e300"),
+        &[
+            "pair.pinion.youngs_modulus_mpa",
+            "outside",
+            "linear elastic",
+        ],
+    );
+    rejects(
+        "face_1e12",
+        &paper.replace("face_width_mm: 20.0", "face_width_mm: 1e12"),
+        &["pair.pinion.face_width_mm", "outside [0.1, 5000]"],
+    );
+    rejects(
+        "torque_1e12",
+        &first("torque_nm: 470.0", "torque_nm: 1e12"),
+        &["loads[0].torque_nm", "outside"],
+    );
+    // Within the torque's own range, but a tooth deflection of modules: the load intensity.
+    rejects(
+        "torque_1e6",
+        &first("torque_nm: 470.0", "torque_nm: 1e6"),
+        &["loads[0].torque_nm", "load intensity", "small-displacement"],
+    );
+    rejects(
+        "poisson_0.495",
+        &first("poisson_ratio: 0.3", "poisson_ratio: 0.495"),
+        &["pair.pinion.poisson_ratio"],
+    );
+    rejects(
+        "samples_huge",
+        &paper.replacen("  samples: 200", "  samples: 100000000000", 1),
+        &["tolerance.samples", "1..=100000"],
+    );
+}
+
+#[test]
+fn values_near_the_edge_of_their_range_are_warned_about() {
+    let text = crate::util::paper_text().replacen(
+        "youngs_modulus_mpa: 206000",
+        "youngs_modulus_mpa: 30000",
+        1,
+    );
+    let path = scratch_study("polymer", &text);
+    let o = spurlab(&["check", s(&path)]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert!(
+        err.contains("warning: pair.pinion.youngs_modulus_mpa: 30000 is outside the usual"),
+        "{err}"
+    );
+    // None of the committed studies is near an edge.
+    for study in ["paper", "paper-quick", "paper-pem", "nasa-hcr", "nasa-lcr"] {
+        let o = spurlab(&["check", s(&repo(&format!("studies/{study}.yaml")))]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(0), "{study}: {err}");
+        assert!(!err.contains("outside the usual"), "{study}: {err}");
+    }
+}
+
+#[test]
+fn a_closed_pipe_ends_the_command_quietly() {
+    for args in [
+        vec!["geometry", "studies/paper.yaml"],
+        vec!["geometry", "studies/paper.yaml", "--json"],
+        vec!["check", "studies/paper.yaml"],
+    ] {
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_spurlab"))
+            .args(&args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take());
+        let o = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(0), "{args:?}: {err}");
+        assert!(
+            !err.contains("panicked") && !err.contains("error"),
+            "{args:?}: {err}"
+        );
+    }
 }

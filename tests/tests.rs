@@ -13,6 +13,9 @@ mod diff;
 /// The frequency response of the paper's case A: every perturbed-start point on a computed
 /// stable branch, every jump of the up/down sweeps at a fold or period doubling.
 mod frf;
+/// A mutational fuzz harness over studies, the command line and archives: no panic, no hang,
+/// no status outside 0–2, nothing from outside the input in the output.
+mod fuzz;
 /// `spurlab geometry` against the paper's Table 2.
 mod geometry;
 /// The example studies from the literature against their published values.

@@ -15,6 +15,7 @@
 mod extends;
 mod file;
 mod nesting;
+pub mod ranges;
 pub mod raw;
 mod resolved;
 mod starter;

@@ -55,22 +55,24 @@ fn identifier(name: &str, field: &str) -> Result<()> {
 /// Validates `raw` and converts it to SI.
 pub fn from_raw(raw: &RawStudy) -> Result<Study> {
     identifier(&raw.name, "name")?;
-    let (pair, mass_estimates) = pair(&raw.pair)?;
-    let loads = loads(&raw.loads)?;
-    let relief_box = relief_box(&raw.relief_box, &pair)?;
     let mut warnings = Vec::new();
+    let (pair, mass_estimates) = pair(&raw.pair, &mut warnings)?;
+    let loads = loads(&raw.loads, &mut warnings)?;
+    load_intensity(&pair, &loads, &mut warnings)?;
+    let relief_box = relief_box(&raw.relief_box, &pair)?;
     let largest = loads.iter().map(|l| l.torque).fold(0.0, f64::max);
     let loaded_contact = pair.loaded_contact(largest);
     let ste = ste(&raw.ste, &pair, &loaded_contact, &mut warnings)?;
-    let dynamics = dynamics(&raw.dynamics)?;
+    let dynamics = dynamics(&raw.dynamics, &mut warnings)?;
     backlash(&pair, dynamics.lambda)?;
     let max_harmonics = (ste.positions - 1) / 2;
     let objectives = objectives(&raw.objectives, &loads, max_harmonics, &dynamics)?;
     let optimizers = optimizers(&raw.optimizers)?;
+    ranges::count("cases", raw.cases.len(), 1, ranges::MAX_ENTRIES)?;
     let tolerance = raw
         .tolerance
         .as_ref()
-        .map(|t| tolerance(t, max_harmonics))
+        .map(|t| tolerance(t, max_harmonics, &mut warnings))
         .transpose()?;
     let cases = cases(raw, &loads, &relief_box, &objectives, &optimizers)?;
     if let Some(o) = objectives.values().find(|o| o.quantile.is_some()) {
@@ -140,7 +142,11 @@ fn backlash(pair: &Pair, lambda: f64) -> Result<()> {
 }
 
 /// The gear's data and, when the study leaves them out, how its mass and inertia were computed.
-fn gear_data(g: &RawGear, which: &str) -> Result<(GearData, Option<MassEstimate>)> {
+fn gear_data(
+    g: &RawGear,
+    which: &str,
+    warnings: &mut Vec<Warning>,
+) -> Result<(GearData, Option<MassEstimate>)> {
     let f = |name: &str| format!("pair.{which}.{name}");
     check(
         g.teeth >= 6 && g.teeth <= 1000,
@@ -164,7 +170,28 @@ fn gear_data(g: &RawGear, which: &str) -> Result<(GearData, Option<MassEstimate>
     ] {
         if let Some(v) = v {
             positive(v, &f(name))?;
+            ranges::check(&format!("pair.*.{name}"), &f(name), v, warnings)?;
         }
+    }
+    for (v, name) in [
+        (g.module_mm, "module_mm"),
+        (g.face_width_mm, "face_width_mm"),
+        (g.youngs_modulus_mpa, "youngs_modulus_mpa"),
+    ] {
+        ranges::check(&format!("pair.*.{name}"), &f(name), v, warnings)?;
+    }
+    // The diameters follow the module and the teeth (≤ 1000 × 100 mm), checked by the
+    // geometry; bounded here so that no absurd size reaches it.
+    for (v, name) in [
+        (g.outer_diameter_mm, "outer_diameter_mm"),
+        (g.root_diameter_mm, "root_diameter_mm"),
+        (g.bore_diameter_mm, "bore_diameter_mm"),
+    ] {
+        check(
+            v <= MAX_DIAMETER_MM,
+            f(name),
+            format!("{v} mm is above the {MAX_DIAMETER_MM} mm of 1000 teeth of module 100"),
+        )?;
     }
     check(
         g.hob_tip_radius_mm.is_finite() && g.hob_tip_radius_mm >= 0.0,
@@ -197,6 +224,12 @@ fn gear_data(g: &RawGear, which: &str) -> Result<(GearData, Option<MassEstimate>
         g.poisson_ratio > 0.0 && g.poisson_ratio < 0.5,
         f("poisson_ratio"),
         format!("must lie in (0, 0.5), got {}", g.poisson_ratio),
+    )?;
+    ranges::check(
+        "pair.*.poisson_ratio",
+        &f("poisson_ratio"),
+        g.poisson_ratio,
+        warnings,
     )?;
     check(
         g.root_diameter_mm < g.outer_diameter_mm,
@@ -280,9 +313,9 @@ fn pair_error_field(e: &PairError) -> String {
 }
 
 /// The pair with the drawing's backlash, and how the gears' masses were obtained.
-fn pair(raw: &RawPair) -> Result<(Pair, [Option<MassEstimate>; 2])> {
-    let (mut pinion, pinion_mass) = gear_data(&raw.pinion, "pinion")?;
-    let (mut gear, gear_mass) = gear_data(&raw.gear, "gear")?;
+fn pair(raw: &RawPair, warnings: &mut Vec<Warning>) -> Result<(Pair, [Option<MassEstimate>; 2])> {
+    let (mut pinion, pinion_mass) = gear_data(&raw.pinion, "pinion", warnings)?;
+    let (mut gear, gear_mass) = gear_data(&raw.gear, "gear", warnings)?;
     positive(raw.center_distance_mm, "pair.center_distance_mm")?;
     let a = raw.center_distance_mm * MM;
     let build = |p: GearData, g: GearData| {
@@ -315,8 +348,9 @@ fn pair(raw: &RawPair) -> Result<(Pair, [Option<MassEstimate>; 2])> {
     Ok((built, [pinion_mass, gear_mass]))
 }
 
-fn loads(raw: &[RawLoad]) -> Result<Vec<Load>> {
+fn loads(raw: &[RawLoad], warnings: &mut Vec<Warning>) -> Result<Vec<Load>> {
     check(!raw.is_empty(), "loads", "at least one load is needed")?;
+    ranges::count("loads", raw.len(), 1, ranges::MAX_ENTRIES)?;
     let mut seen = BTreeSet::new();
     raw.iter()
         .enumerate()
@@ -328,12 +362,43 @@ fn loads(raw: &[RawLoad]) -> Result<Vec<Load>> {
                 format!("`{}` is given twice", l.name),
             )?;
             positive(l.torque_nm, &format!("loads[{i}].torque_nm"))?;
+            ranges::check(
+                "loads[*].torque_nm",
+                &format!("loads[{i}].torque_nm"),
+                l.torque_nm,
+                warnings,
+            )?;
             Ok(Load {
                 name: l.name.clone(),
                 torque: l.torque_nm,
             })
         })
         .collect()
+}
+
+/// Largest diameter of a gear (mm): 1000 teeth of module 100.
+const MAX_DIAMETER_MM: f64 = 1.0e5;
+
+/// Checks each load's intensity s = w/(E·m) (see [`ranges`]) against the range the models
+/// are valid for, naming the load.
+fn load_intensity(pair: &Pair, loads: &[Load], warnings: &mut Vec<Warning>) -> Result<()> {
+    let [p, g] = [&pair.gears[0].data, &pair.gears[1].data];
+    let base_radius = p.module * p.teeth as f64 * p.pressure_angle.cos() / 2.0;
+    let width = p.face_width.min(g.face_width);
+    let modulus = p.youngs_modulus.min(g.youngs_modulus);
+    for (i, l) in loads.iter().enumerate() {
+        let s = l.torque / (base_radius * width) / (modulus * p.module);
+        ranges::check(
+            "load intensity s = w/(E·m)",
+            &format!(
+                "loads[{i}].torque_nm ({} N m: load intensity s = {s:.3e})",
+                l.torque
+            ),
+            s,
+            warnings,
+        )?;
+    }
+    Ok(())
 }
 
 fn landmark(pair: &Pair, i: usize, b: &RawRollBound) -> f64 {
@@ -564,11 +629,23 @@ fn patched_frf(
     frf_settings(settings, field)
 }
 
-fn dynamics(raw: &RawDynamics) -> Result<DynamicsSettings> {
+fn dynamics(raw: &RawDynamics, warnings: &mut Vec<Warning>) -> Result<DynamicsSettings> {
     check(
         raw.damping_ratio > 0.0 && raw.damping_ratio < 1.0,
         "dynamics.damping_ratio",
         format!("must lie in (0, 1), got {}", raw.damping_ratio),
+    )?;
+    ranges::check(
+        "dynamics.damping_ratio",
+        "dynamics.damping_ratio",
+        raw.damping_ratio,
+        warnings,
+    )?;
+    ranges::check(
+        "dynamics.sweep.rpm_max",
+        "dynamics.sweep.rpm_max",
+        raw.sweep.rpm_max,
+        warnings,
     )?;
     positive(raw.lambda_per_m, "dynamics.lambda_per_m")?;
     Ok(DynamicsSettings {
@@ -692,11 +769,7 @@ fn objectives(
                          sample and design)"
                             .to_string(),
                     )?;
-                    check(
-                        q.samples >= 2,
-                        f("quantile.samples"),
-                        format!("must be at least 2, got {}", q.samples),
-                    )?;
+                    ranges::count(&f("quantile.samples"), q.samples, 2, ranges::MAX_SAMPLES)?;
                     Ok(Quantile {
                         q: q.q,
                         samples: q.samples,
@@ -738,6 +811,20 @@ fn optimizers(raw: &BTreeMap<String, Optimizer>) -> Result<BTreeMap<String, Opti
     raw.iter()
         .map(|(name, o)| {
             identifier(name, &format!("optimizers.{name}"))?;
+            let (field, evaluations) = match o {
+                Optimizer::Ga(g) => (
+                    "n_pop × (n_iter + 1)",
+                    g.n_pop.saturating_mul(g.n_iter.saturating_add(1)),
+                ),
+                Optimizer::Cmaes(c) => ("max_evaluations", c.max_evaluations),
+                Optimizer::De(d) => ("max_evaluations", d.max_evaluations.max(d.population)),
+            };
+            ranges::count(
+                &format!("optimizers.{name}.{field}"),
+                evaluations,
+                1,
+                ranges::MAX_EVALUATIONS,
+            )?;
             o.validate(PARAMETER_NAMES.len()).map_err(|e| match e {
                 crate::optimize::OptimizeError::Setting { field, .. } => {
                     StudyError::invalid(format!("optimizers.{name}.{field}"), e.to_string())
@@ -749,9 +836,18 @@ fn optimizers(raw: &BTreeMap<String, Optimizer>) -> Result<BTreeMap<String, Opti
         .collect()
 }
 
-fn tolerance(raw: &RawTolerance, max_harmonics: usize) -> Result<ToleranceSettings> {
-    positive(raw.involute_band_um, "tolerance.involute_band_um")?;
-    positive(raw.relief_band_um, "tolerance.relief_band_um")?;
+fn tolerance(
+    raw: &RawTolerance,
+    max_harmonics: usize,
+    warnings: &mut Vec<Warning>,
+) -> Result<ToleranceSettings> {
+    for (v, key) in [
+        (raw.involute_band_um, "tolerance.involute_band_um"),
+        (raw.relief_band_um, "tolerance.relief_band_um"),
+    ] {
+        positive(v, key)?;
+        ranges::check(key, key, v, warnings)?;
+    }
     let band_sigmas = raw.band_sigmas.unwrap_or(3.0);
     positive(band_sigmas, "tolerance.band_sigmas")?;
     let profile_points = raw.profile_points.unwrap_or(8);
@@ -767,7 +863,7 @@ fn tolerance(raw: &RawTolerance, max_harmonics: usize) -> Result<ToleranceSettin
         format!("must lie in 1..={max_harmonics}"),
     )?;
     let samples = raw.samples.unwrap_or(200);
-    check(samples >= 1, "tolerance.samples", "must be at least 1")?;
+    ranges::count("tolerance.samples", samples, 1, ranges::MAX_SAMPLES)?;
     Ok(ToleranceSettings {
         involute_band: raw.involute_band_um * UM,
         relief_band: raw.relief_band_um * UM,
@@ -938,11 +1034,15 @@ fn benchmark(
         "benchmark.optimizers",
         "name at least one optimizer",
     )?;
-    check(
-        raw.seeds >= 2,
-        "benchmark.seeds",
-        format!("must be at least 2, got {}", raw.seeds),
-    )?;
+    ranges::count("benchmark.seeds", raw.seeds, 2, 1000)?;
+    for (i, &b) in raw.budgets.iter().enumerate() {
+        ranges::count(
+            &format!("benchmark.budgets[{i}]"),
+            b,
+            1,
+            ranges::MAX_EVALUATIONS,
+        )?;
+    }
     check(
         !raw.budgets.is_empty(),
         "benchmark.budgets",
