@@ -98,7 +98,7 @@ fn mutate_text(rng: &mut ChaCha8Rng, text: &str) -> String {
     let lines: Vec<&str> = text.lines().collect();
     let i = rng.random_range(0..lines.len());
     let mut out: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
-    match rng.random_range(0..9) {
+    match rng.random_range(0..10) {
         // A value replaced: the text after the first `: ` of a line.
         0..=2 => {
             if let Some((key, _)) = lines[i].split_once(": ") {
@@ -136,10 +136,12 @@ fn mutate_text(rng: &mut ChaCha8Rng, text: &str) -> String {
                 .unwrap_or(0);
             return text[..cut].to_string();
         }
-        _ => out.insert(
+        8 => out.insert(
             i,
             format!("{}{}", "  ".repeat(rng.random_range(0..4)), "- - - -"),
         ),
+        // A name no file system holds.
+        _ => out.insert(i, format!("name: {}", "n".repeat(250))),
     }
     out.join("\n") + "\n"
 }
