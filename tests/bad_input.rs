@@ -916,3 +916,23 @@ fn a_closed_pipe_ends_the_command_quietly() {
         );
     }
 }
+
+#[test]
+fn lists_that_name_the_same_thing_twice_are_refused() {
+    rejects(
+        "load_twice",
+        &paper_with(
+            "harmonics: 7\n    loads: [nominal, p66, p33]",
+            "harmonics: 7\n    loads: [nominal, p66, p66]",
+        ),
+        &["objectives.ste_h7_loads.loads", "`p66` is named twice"],
+    );
+    rejects(
+        "compare_itself",
+        &paper_with(
+            "objective: ste_pp, optimizer: ga, compare: [cmaes]",
+            "objective: ste_pp, optimizer: ga, compare: [cmaes, ga]",
+        ),
+        &["optimize.compare", "`ga` is named twice"],
+    );
+}

@@ -672,8 +672,19 @@ fn patched_sweep(
     sweep_settings(settings, field)
 }
 
+/// Refuses a list that names the same thing twice: a load counted twice in a mean, a case
+/// benchmarked twice, an optimizer compared with itself.
+fn no_repeats<'a>(names: impl IntoIterator<Item = &'a String>, field: &str) -> Result<()> {
+    let mut seen = BTreeSet::new();
+    for n in names {
+        check(seen.insert(n), field, format!("`{n}` is named twice"))?;
+    }
+    Ok(())
+}
+
 fn load_indices(names: &[String], loads: &[Load], field: &str) -> Result<Vec<usize>> {
     check(!names.is_empty(), field, "at least one load is needed")?;
+    no_repeats(names, field)?;
     names
         .iter()
         .map(|n| {
@@ -976,6 +987,10 @@ fn cases(
                         objectives.keys().collect::<Vec<_>>()
                     ),
                 )?;
+                no_repeats(
+                    std::iter::once(&o.optimizer).chain(&o.compare),
+                    &f("optimize.compare"),
+                )?;
                 for (k, opt) in std::iter::once(("optimize.optimizer", &o.optimizer))
                     .chain(o.compare.iter().map(|c| ("optimize.compare", c)))
                 {
@@ -1020,6 +1035,8 @@ fn benchmark(
         "benchmark.cases",
         "name at least one case",
     )?;
+    no_repeats(&raw.cases, "benchmark.cases")?;
+    no_repeats(&raw.optimizers, "benchmark.optimizers")?;
     for name in &raw.cases {
         check(
             cases

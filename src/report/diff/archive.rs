@@ -87,9 +87,11 @@ pub fn results_file(path: &Path) -> Result<PathBuf, DiffError> {
 }
 
 fn read(path: &Path) -> Result<Vec<u8>, DiffError> {
-    std::fs::read(path).map_err(|source| DiffError::Read {
-        path: path.to_path_buf(),
-        source,
+    crate::study::read_regular(path, crate::study::MAX_ARCHIVE_MEMBER_BYTES).map_err(|source| {
+        DiffError::Read {
+            path: path.to_path_buf(),
+            source,
+        }
     })
 }
 
