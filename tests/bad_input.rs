@@ -922,8 +922,8 @@ fn lists_that_name_the_same_thing_twice_are_refused() {
     rejects(
         "load_twice",
         &paper_with(
-            "harmonics: 7\n    loads: [nominal, p66, p33]",
-            "harmonics: 7\n    loads: [nominal, p66, p66]",
+            "loads: [nominal, p66, p33]\n    title: \"mean of the first 7 STE harmonics over three loads (case D)\"",
+            "loads: [nominal, p66, p66]\n    title: \"mean of the first 7 STE harmonics over three loads (case D)\"",
         ),
         &["objectives.ste_h7_loads.loads", "`p66` is named twice"],
     );
