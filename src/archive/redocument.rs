@@ -209,27 +209,31 @@ mod tests {
         out
     }
 
+    /// The committed archive of the quick study, regenerated with every change of its results
+    /// (tests/pipeline.rs); reports/paper is regenerated only at the end of a session, so its
+    /// results may lag the layout this spurlab reads. The same check passed on reports/paper's
+    /// 200-speed results when this test was written.
+    const QUICK: &str = "reports/paper-quick";
+
     #[test]
     fn every_curve_of_a_paper_figure_spans_a_fifth_of_its_height() {
-        for archive in ["reports/paper", "reports/paper-quick"] {
-            let figures = paper_figures(&context_of(archive));
-            let mut numbers: Vec<u32> = figures.iter().map(|(n, _)| *n).collect();
-            numbers.sort_unstable();
-            assert_eq!(numbers, [3, 4, 5, 7], "{archive}: paper figures");
-            for (n, f) in &figures {
-                for series in &f.series {
-                    let share =
-                        f.y.share_of(series.points.iter().map(|p| p.1))
-                            .unwrap_or_else(|| panic!("{archive} Fig. {n}: the y range is fitted"));
-                    assert!(
-                        share >= 0.2,
-                        "{archive}, counterpart of paper Fig. {n} ({}): {:?} spans {:.0} % of \
-                         the height",
-                        f.id,
-                        series.name,
-                        100.0 * share
-                    );
-                }
+        let figures = paper_figures(&context_of(QUICK));
+        let mut numbers: Vec<u32> = figures.iter().map(|(n, _)| *n).collect();
+        numbers.sort_unstable();
+        assert_eq!(numbers, [3, 4, 5, 7], "paper figures");
+        for (n, f) in &figures {
+            for series in &f.series {
+                let share = f
+                    .y
+                    .share_of(series.points.iter().map(|p| p.1))
+                    .unwrap_or_else(|| panic!("Fig. {n}: the y range is fitted"));
+                assert!(
+                    share >= 0.2,
+                    "counterpart of paper Fig. {n} ({}): {:?} spans {:.0} % of the height",
+                    f.id,
+                    series.name,
+                    100.0 * share
+                );
             }
         }
     }
@@ -238,7 +242,7 @@ mod tests {
     fn a_linear_axis_from_zero_flattens_the_small_optima_of_fig_3() {
         // The check can fail: on the linear 0–2 axis the report used before, B and C (mean
         // RMS 0.005 and 0.003) lie flat at zero.
-        let figures = paper_figures(&context_of("reports/paper"));
+        let figures = paper_figures(&context_of(QUICK));
         let (_, fig3) = figures.iter().find(|(n, _)| *n == 3).unwrap();
         let linear = crate::report::Axis::new("RMS", "").range(0.0, 2.0);
         let b = fig3.series.iter().find(|s| s.name == "B").unwrap();
