@@ -223,10 +223,9 @@ mod tests {
         assert_eq!(numbers, [3, 4, 5, 7], "paper figures");
         for (n, f) in &figures {
             for series in &f.series {
-                let share = f
-                    .y
-                    .share_of(series.points.iter().map(|p| p.1))
-                    .unwrap_or_else(|| panic!("Fig. {n}: the y range is fitted"));
+                let share =
+                    f.y.share_of(series.points.iter().map(|p| p.1))
+                        .unwrap_or_else(|| panic!("Fig. {n}: the y range is fitted"));
                 assert!(
                     share >= 0.2,
                     "counterpart of paper Fig. {n} ({}): {:?} spans {:.0} % of the height",
