@@ -936,3 +936,47 @@ fn lists_that_name_the_same_thing_twice_are_refused() {
         &["optimize.compare", "`ga` is named twice"],
     );
 }
+
+#[cfg(target_os = "linux")]
+#[test]
+fn a_full_disk_is_an_error_message_and_exit_1() {
+    let full = std::fs::OpenOptions::new().write(true).open("/dev/full");
+    let Ok(full) = full else { return };
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_spurlab"))
+        .args(["geometry", "studies/paper.yaml", "--json"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(full)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("writing to standard output") && !err.contains("panicked"),
+        "{err}"
+    );
+}
+
+#[test]
+fn counts_of_the_dynamics_settings_are_bounded() {
+    let base = repo("studies/paper.yaml");
+    for (change, field) in [
+        (
+            "frf: {max_points: 1000000000000}",
+            "dynamics.frf.max_points",
+        ),
+        (
+            "sweep: {record_periods: 4294967295}",
+            "dynamics.sweep.record_periods",
+        ),
+        (
+            "sweep: {max_steps: 18446744073709551615}",
+            "dynamics.sweep.max_steps",
+        ),
+    ] {
+        let study = scratch_study(
+            &field.replace('.', "_"),
+            &format!("extends: {}\ndynamics: {{{change}}}\n", base.display()),
+        );
+        refused(&["check", s(&study)], &[field, "must lie in 1..="]);
+    }
+}

@@ -96,6 +96,9 @@ fn hostile_json(rng: &mut ChaCha8Rng, canary: &Path) -> Value {
 /// One mutation of study text.
 fn mutate_text(rng: &mut ChaCha8Rng, text: &str) -> String {
     let lines: Vec<&str> = text.lines().collect();
+    if lines.is_empty() {
+        return format!("{}\n", HOSTILE[rng.random_range(0..HOSTILE.len())]);
+    }
     let i = rng.random_range(0..lines.len());
     let mut out: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
     match rng.random_range(0..10) {

@@ -203,7 +203,30 @@ pub const COUNTS: &[Count] = &[
         max: MAX_EVALUATIONS,
         why: "objective evaluations; the paper's GA spends 3050",
     },
+    Count {
+        key: "dynamics.sweep: max_periods, max_subharmonic, record_periods",
+        min: 1,
+        max: 100_000,
+        why: "periods integrated per speed (3000), period multiple looked for (8, at most 64), \
+              periods recorded (32, at most 1000)",
+    },
+    Count {
+        key: "dynamics.frf: max_points, newton_iterations, max_period, max_switch_period",
+        min: 1,
+        max: 100_000,
+        why: "orbits per branch (5000), Newton steps (8, at most 1000), period multiples (8 and 4, \
+              at most 64)",
+    },
+    Count {
+        key: "max_steps (sweep and frf)",
+        min: 1,
+        max: MAX_STEPS as usize,
+        why: "integrator steps of one integration (5·10⁶ and 10⁶)",
+    },
 ];
+
+/// Most integrator steps of one integration.
+pub const MAX_STEPS: u64 = 1_000_000_000;
 
 /// Most tolerance samples.
 pub const MAX_SAMPLES: usize = 100_000;
@@ -265,6 +288,18 @@ pub fn count(field: &str, n: usize, min: usize, max: usize) -> Result<(), StudyE
         Err(StudyError::invalid(
             field,
             format!("must lie in {min}..={max}, got {n}"),
+        ))
+    }
+}
+
+/// Checks a count against its bound `max` (the settings' own validation refuses 0).
+pub fn count_u64(field: &str, n: u64, max: u64) -> Result<(), StudyError> {
+    if n <= max {
+        Ok(())
+    } else {
+        Err(StudyError::invalid(
+            field,
+            format!("must lie in 1..={max}, got {n}"),
         ))
     }
 }

@@ -601,6 +601,14 @@ fn sweep_settings(
         format!("{field}.speeds"),
         format!("must lie in 1..={MAX_SPEEDS}, got {}", settings.speeds),
     )?;
+    for (key, v, max) in [
+        ("max_periods", settings.max_periods as u64, 100_000),
+        ("max_subharmonic", settings.max_subharmonic as u64, 64),
+        ("record_periods", settings.record_periods as u64, 1000),
+        ("max_steps", settings.max_steps, ranges::MAX_STEPS),
+    ] {
+        ranges::count_u64(&format!("{field}.{key}"), v, max)?;
+    }
     settings.validate().map_err(|e| dynamics_error(e, field))?;
     Ok(settings)
 }
@@ -609,6 +617,15 @@ fn frf_settings(
     settings: crate::dynamics::continuation::FrfSettings,
     field: &str,
 ) -> Result<crate::dynamics::continuation::FrfSettings> {
+    for (key, v, max) in [
+        ("max_steps", settings.max_steps, ranges::MAX_STEPS),
+        ("newton_iterations", settings.newton_iterations as u64, 1000),
+        ("max_period", settings.max_period as u64, 64),
+        ("max_switch_period", settings.max_switch_period as u64, 64),
+        ("max_points", settings.max_points as u64, 100_000),
+    ] {
+        ranges::count_u64(&format!("{field}.{key}"), v, max)?;
+    }
     settings.validate().map_err(|e| dynamics_error(e, field))?;
     Ok(settings)
 }
