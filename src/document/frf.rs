@@ -243,6 +243,30 @@ fn parametric_text(frf: &Frf) -> String {
     text
 }
 
+/// The marker of the stable stretches of period n: none for period 1, then shapes that the
+/// bifurcations (triangle, square, circle) and the perturbed start (ring) do not use.
+fn period_marker(n: u32) -> Option<Marker> {
+    const SHAPES: [Marker; 3] = [Marker::Diamond, Marker::Plus, Marker::Cross];
+    (n > 1).then(|| SHAPES[(n as usize - 2) % SHAPES.len()])
+}
+
+/// The points of `points` (rpm, RMS) at least 1/20 of the plot apart from the last one kept,
+/// the first one kept: x in `x_span` rpm, y in `y_span` decades.
+fn spaced(points: &[(f64, f64)], x_span: f64, y_span: f64) -> Vec<(f64, f64)> {
+    let mut out: Vec<(f64, f64)> = vec![];
+    for &(x, y) in points {
+        let far = out.last().is_none_or(|&(a, b)| {
+            let dx = (x - a) / x_span;
+            let dy = (y / b).log10() / y_span;
+            dx.hypot(dy) >= 0.05
+        });
+        if far && y > 0.0 {
+            out.push((x, y));
+        }
+    }
+    out
+}
+
 /// How a stretch of each class is drawn: stable solid and wide, unstable dashed, neutral
 /// dotted (a vertical family at one speed: a dotted line there is distinct from both).
 fn class_style(class: Stability) -> (Dash, u32) {
@@ -292,47 +316,54 @@ fn load_figure(
         speed_axis().marks("Ω", ratio_marks(frf)),
         Axis::new("RMS of x̄ = DTE/b", "").log().range(lo, hi),
     );
-    // One series per stretch of one class; the legend names each period once (on a stable
-    // stretch) and the unstable and neutral dashes once each, in a grey sample.
-    let runs = runs(frf);
-    let mut named: Vec<u32> = vec![];
-    for (period, class, points) in &runs {
-        let label = if *class != Stability::Stable || named.contains(period) {
-            String::new()
-        } else {
-            named.push(*period);
-            format!("period {period}")
-        };
-        let (dash, width) = class_style(*class);
-        f = f.with_series(
-            Series::line(label, points.clone())
-                .color(period_color(*period))
-                .dash(dash)
-                .width(width),
-        );
-    }
-    let at = frf.branches[0].points[0].clone();
-    for class in [Stability::Unstable, Stability::Neutral] {
-        if runs.iter().any(|r| r.1 == class) {
-            // A legend sample of the class's dash, drawn on a point of the first branch.
-            let (dash, width) = class_style(class);
-            f = f.with_series(
-                Series::line(
-                    format!("{} (any period)", class.name()),
-                    vec![(at.rpm, at.rms), (at.rpm, at.rms)],
-                )
-                .color(GREY)
-                .dash(dash)
-                .width(width),
-            );
-        }
-    }
+    // The perturbed start first, small hollow rings under the branches' dashing.
     if let Some(p) = perturbed {
         f = f.with_series(
             Series::markers("perturbed start", finite_points(&p.rpm, &p.response.rms))
                 .color(GREY)
-                .marker(Marker::Cross),
+                .marker(Marker::Ring),
         );
+    }
+    // One series per stretch of one class, unnamed; on stable stretches the period's marker
+    // every few centimetres, so that periods differ in grayscale too.
+    let runs = runs(frf);
+    let (x_span, y_span) = (frf.rpm_max - frf.rpm_min, (hi / lo).log10());
+    for (period, class, points) in &runs {
+        let (dash, width) = class_style(*class);
+        let color = period_color(*period);
+        f = f.with_series(
+            Series::line("", points.clone())
+                .color(color)
+                .dash(dash)
+                .width(width),
+        );
+        if let (Stability::Stable, Some(marker)) = (class, period_marker(*period)) {
+            let sparse = spaced(points, x_span, y_span);
+            f = f.with_series(Series::markers("", sparse).color(color).marker(marker));
+        }
+    }
+    // Legend samples, at a speed of the plot above its RMS range (so clipped away): each
+    // period as its stable stretch looks, then the unstable and neutral dashes in grey.
+    let off = (frf.rpm_min, hi * 10.0);
+    let mut periods: Vec<u32> = runs.iter().map(|r| r.0).collect();
+    periods.dedup();
+    for period in periods {
+        let sample = match period_marker(period) {
+            Some(m) => Series::line_markers(format!("period {period}"), vec![off, off]).marker(m),
+            None => Series::line(format!("period {period}"), vec![off, off]),
+        };
+        f = f.with_series(sample.color(period_color(period)).width(2));
+    }
+    for class in [Stability::Unstable, Stability::Neutral] {
+        if runs.iter().any(|r| r.1 == class) {
+            let (dash, width) = class_style(class);
+            f = f.with_series(
+                Series::line(format!("{} (any period)", class.name()), vec![off, off])
+                    .color(GREY)
+                    .dash(dash)
+                    .width(width),
+            );
+        }
     }
     for kind in [
         BifurcationKind::Fold,
@@ -357,11 +388,12 @@ fn load_figure(
     f = f.caption(format!(
         "Case {name} at {}: the periodic orbits computed by shooting and pseudo-arclength \
          continuation in speed, their RMS of x̄ against pinion speed, coloured by period in mesh \
-         periods; solid where stable (both Floquet multipliers inside the unit circle), dashed \
+         periods (stable stretches of periods 2, 3 and 4 also marked by diamonds, plus signs and \
+         crosses); solid where stable (both Floquet multipliers inside the unit circle), dashed \
          where unstable, dotted where neutral (the largest multiplier modulus within {} of 1, \
          the accuracy of the computed multipliers: the vertical families of orbits at one speed \
          that the period doublings of the linear regime start). Triangles mark folds (a multiplier at +1: a branch turns back), \
-         squares period doublings (a multiplier at −1). The grey crosses are the perturbed-start \
+         squares period doublings (a multiplier at −1). The grey rings are the perturbed-start \
          sweep: each periodic one lies on a stable branch. Branches end at the speed range, \
          where they close on themselves or rejoin another, or where the amplitude exceeds {} \
          half backlashes (the model's range); the RMS axis is logarithmic and cuts off the \

@@ -314,7 +314,11 @@ fn harmonics_figure(doc: &Doc, id: &str, load: &str, cases: &[(&str, &SteResult)
         } else {
             st.color
         };
-        f = f.with_series(Series::bars(name.to_string(), points).color(color));
+        f = f.with_series(
+            Series::bars(name.to_string(), points)
+                .color(color)
+                .dash(st.dash),
+        );
     }
     f
 }

@@ -8,7 +8,7 @@ use crate::report::{Axis, Band, Dash, Figure, Rgb, Section, Series, Table};
 use crate::results::CaseRun;
 use crate::tolerance::{BandZone, MonteCarloResult};
 
-use super::doc::{Doc, GREY, and_list, design_of, finite_points, mean, mean_rms, opt, sig};
+use super::doc::{Doc, GREY, Style, and_list, design_of, finite_points, mean, mean_rms, opt, sig};
 use super::plots::styled_line;
 use super::plots::{curve, rms_axis, speed_axis};
 
@@ -190,11 +190,15 @@ fn monte_carlo(
     if !band.is_empty() {
         f = f.with_band(Band::new(format!("{name}: 5–95 % of samples"), band).color(st.color));
     }
+    // Dashed: the design without errors may be this case itself, in the same colour.
     f = f.with_series(curve(
         format!("{name}: median of {ok} samples"),
         &mc.rpm,
         &mc.rms_median,
-        st,
+        Style {
+            dash: Dash::Dashed,
+            ..st
+        },
     ));
     let median_mean = mean(
         finite_points(&mc.rpm, &mc.rms_median)

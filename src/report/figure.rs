@@ -94,6 +94,12 @@ pub enum Marker {
     Triangle,
     /// A diagonal cross.
     Cross,
+    /// A filled diamond.
+    Diamond,
+    /// An upright cross.
+    Plus,
+    /// A small hollow circle: for many points over lines, whose dashing it leaves visible.
+    Ring,
 }
 
 /// Marker shapes in the order series without an explicit marker take them.

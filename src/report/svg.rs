@@ -800,6 +800,17 @@ fn draw_marker<DB: DrawingBackend>(
             backend.draw_line((x - r, y - r), (x + r, y + r), &line)?;
             backend.draw_line((x - r, y + r), (x + r, y - r), &line)
         }
+        Marker::Diamond => {
+            let h = r + 1;
+            backend.fill_polygon([(x, y - h), (x - h, y), (x, y + h), (x + h, y)], &fill)
+        }
+        Marker::Plus => {
+            let line = c.stroke_width(2);
+            let h = r + 1;
+            backend.draw_line((x - h, y), (x + h, y), &line)?;
+            backend.draw_line((x, y - h), (x, y + h), &line)
+        }
+        Marker::Ring => backend.draw_circle((x, y), (r - 1) as u32, &c.stroke_width(1), false),
     }
 }
 
@@ -819,18 +830,15 @@ impl<C, DB: DrawingBackend> Drawable<DB> for Glyph<C> {
             GlyphShape::Marker(m) => draw_marker(backend, (x, y), m, c),
             GlyphShape::Legend(kind, dash, marker) => match kind {
                 SeriesKind::Line | SeriesKind::Segments => {
-                    let pieces: &[(i32, i32)] = match dash {
-                        Dash::Solid => &[(0, 22)],
-                        Dash::Dashed => &[(0, 8), (13, 22)],
-                        Dash::Dotted => &[(0, 3), (7, 10), (14, 17), (20, 22)],
-                    };
-                    for &(a, b) in pieces {
+                    for &(a, b) in dash_pieces(dash) {
                         backend.draw_line((x + a, y), (x + b, y), &line)?;
                     }
                     Ok(())
                 }
                 SeriesKind::LineMarkers => {
-                    backend.draw_line((x, y), (x + 22, y), &line)?;
+                    for &(a, b) in dash_pieces(dash) {
+                        backend.draw_line((x + a, y), (x + b, y), &line)?;
+                    }
                     draw_marker(backend, (x + 11, y), marker, c)
                 }
                 SeriesKind::Markers => draw_marker(backend, (x + 11, y), marker, c),
@@ -838,11 +846,24 @@ impl<C, DB: DrawingBackend> Drawable<DB> for Glyph<C> {
                     backend.draw_line((x + 11, y + 6), (x + 11, y - 2), &c.stroke_width(1))?;
                     draw_marker(backend, (x + 11, y - 2), marker, c)
                 }
+                // Bars of a non-solid series are hollow (see `draw_series`).
+                SeriesKind::Bars if dash != Dash::Solid => {
+                    backend.draw_rect((x + 4, y - 6), (x + 18, y + 6), &c.stroke_width(2), false)
+                }
                 SeriesKind::Bars => {
                     backend.draw_rect((x + 4, y - 6), (x + 18, y + 6), &c.filled(), true)
                 }
             },
         }
+    }
+}
+
+/// The drawn pieces (from, to px) of a 22 px legend sample of a line in `dash`.
+fn dash_pieces(dash: Dash) -> &'static [(i32, i32)] {
+    match dash {
+        Dash::Solid => &[(0, 22)],
+        Dash::Dashed => &[(0, 8), (13, 22)],
+        Dash::Dotted => &[(0, 3), (7, 10), (14, 17), (20, 22)],
     }
 }
 
@@ -1304,7 +1325,14 @@ fn draw_series(
                 let (lo, hi) = (lo.max(clip.y0), hi.min(clip.y1));
                 (l < r && lo <= hi).then_some([(l, lo), (r, hi)])
             });
-            chart.draw_series(rects.map(|r| Rectangle::new(r, c.filled())))?;
+            // A non-solid series' bars are outlines: in a bar chart, where no line shows the
+            // dash, that keeps two series of one colour apart (and in grayscale).
+            let style = if s.dash == Dash::Solid {
+                c.filled()
+            } else {
+                c.stroke_width(2)
+            };
+            chart.draw_series(rects.map(|r| Rectangle::new(r, style)))?;
         }
         SeriesKind::Stems => {
             let stems = pts
