@@ -835,10 +835,20 @@ impl<C, DB: DrawingBackend> Drawable<DB> for Glyph<C> {
                     }
                     Ok(())
                 }
-                SeriesKind::LineMarkers => {
-                    for &(a, b) in dash_pieces(dash) {
+                // A dashed or dotted line with its marker at the right end, where it does not
+                // fill the gaps that tell the dash.
+                SeriesKind::LineMarkers if dash != Dash::Solid => {
+                    let pieces: &[(i32, i32)] = match dash {
+                        Dash::Dotted => &[(0, 2), (5, 7), (10, 12)],
+                        _ => &[(0, 5), (9, 14)],
+                    };
+                    for &(a, b) in pieces {
                         backend.draw_line((x + a, y), (x + b, y), &line)?;
                     }
+                    draw_marker(backend, (x + 18, y), marker, c)
+                }
+                SeriesKind::LineMarkers => {
+                    backend.draw_line((x, y), (x + 22, y), &line)?;
                     draw_marker(backend, (x + 11, y), marker, c)
                 }
                 SeriesKind::Markers => draw_marker(backend, (x + 11, y), marker, c),
