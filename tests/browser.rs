@@ -25,8 +25,9 @@ const A4_PRINT_WIDTH_PX: u32 = 688;
 /// and samples, and prints to 37 at the revision that set this bound.
 const QUICK_MAX_PAGES: usize = 45;
 
-/// The most pages the diff page of paper against paper-pem may print to.
-const DIFF_MAX_PAGES: usize = 30;
+/// The most pages the diff page of paper against paper-pem may print to: 29 on A4 and 30 on
+/// Letter at the revision that set this bound, with room for the archives' regeneration.
+const DIFF_MAX_PAGES: usize = 40;
 
 fn chromium() -> Option<PathBuf> {
     if let Some(p) = std::env::var_os("SPURLAB_CHROMIUM") {
