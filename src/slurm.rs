@@ -134,8 +134,33 @@ pub fn write_job(study_path: &Path, options: &SlurmOptions) -> Result<Job> {
         .to_string();
     let dir = out.with_file_name(format!("{name}.slurm"));
     let logs = dir.join("logs");
+    // The topmost folder this call creates: removed again if a later write fails, so that no
+    // half-written job is left.
+    let created = logs
+        .ancestors()
+        .take_while(|a| !a.exists())
+        .last()
+        .map(Path::to_path_buf);
     std::fs::create_dir_all(&logs)
         .map_err(|e| Error::io(format!("creating {}", logs.display()), e))?;
+    let job = write_scripts(&study, &study_path, options, out, dir, &logs);
+    if job.is_err()
+        && let Some(created) = created
+    {
+        let _ = std::fs::remove_dir_all(created);
+    }
+    job
+}
+
+/// Writes the job's three scripts into `dir` (its `logs` folder made).
+fn write_scripts(
+    study: &crate::study::Study,
+    study_path: &Path,
+    options: &SlurmOptions,
+    out: PathBuf,
+    dir: PathBuf,
+    logs: &Path,
+) -> Result<Job> {
     let exe = std::env::current_exe()
         .map_err(|e| Error::io("locating the spurlab binary".to_string(), e))?;
     let n = options.shards;
@@ -167,7 +192,7 @@ pub fn write_job(study_path: &Path, options: &SlurmOptions) -> Result<Job> {
          export SPURLAB_PROGRESS=log\n\
          exec {exe} run {study}{seed}{only}{cache} --shard \"$SLURM_ARRAY_TASK_ID/{n}\" \\\n    \
          --threads \"${{SLURM_CPUS_PER_TASK:-{cpus}}}\" --out {part}\"$SLURM_ARRAY_TASK_ID\"\n",
-        study = path_arg(&study_path),
+        study = path_arg(study_path),
         job = quote(&format!("spurlab-{}", study.name)),
         last = n - 1,
         log = path_arg(&logs.join("shard-%a.txt")),
@@ -184,7 +209,7 @@ pub fn write_job(study_path: &Path, options: &SlurmOptions) -> Result<Job> {
          set -euo pipefail\n\
          export SPURLAB_PROGRESS=log\n\
          exec {exe} merge \\\n    {parts} \\\n    --out {out}{cache} --threads \"${{SLURM_CPUS_PER_TASK:-{cpus}}}\"\n",
-        study = path_arg(&study_path),
+        study = path_arg(study_path),
         out = path_arg(&out),
         job = quote(&format!("spurlab-{}-merge", study.name)),
         log = path_arg(&logs.join("merge.txt")),

@@ -980,3 +980,72 @@ fn counts_of_the_dynamics_settings_are_bounded() {
         refused(&["check", s(&study)], &[field, "must lie in 1..="]);
     }
 }
+
+#[test]
+fn sweep_speeds_and_the_perturbed_start_outside_their_ranges_are_refused() {
+    let start = "initial: {kind: perturbed, x_bar: 0.0, v_bar: 0.0}";
+    for (from, to, needles) in [
+        (
+            "rpm_max: 25000",
+            "rpm_max: 5.0e6",
+            ["dynamics.sweep.rpm_max", "(0, 1e6]"],
+        ),
+        (
+            "rpm_min: 500 ",
+            "rpm_min: 30000 ",
+            ["dynamics.sweep.rpm_max", "≥ rpm_min"],
+        ),
+        (
+            start,
+            "initial: {kind: perturbed, x_bar: 1.0e4, v_bar: 0.0}",
+            ["dynamics.sweep.initial.x_bar", "half backlash"],
+        ),
+        (
+            start,
+            "initial: {kind: perturbed, x_bar: 0.0, v_bar: -1.0e300}",
+            ["dynamics.sweep.initial.v_bar", "[-1000, 1000]"],
+        ),
+    ] {
+        rejects("sweep range", &paper_with(from, to), &needles);
+    }
+    let objective = paper_with(
+        "sweep: {speeds: 50, rtol: 1.0e-6, atol: 1.0e-8}   # the objective's",
+        "sweep: {speeds: 50, rtol: 1.0e-6, atol: 1.0e-8, initial: {kind: perturbed, x_bar: 5000, \
+         v_bar: 0}}   # the objective's",
+    );
+    rejects(
+        "objective's start",
+        &objective,
+        &["objectives.dte_rms_loads.sweep.initial.x_bar"],
+    );
+}
+
+/// A write that fails after the job folder is made leaves no folder: the folder's path is
+/// as long as the system takes (PATH_MAX 4096 with its NUL), so `logs` can be made but
+/// `shards.sbatch`, 9 bytes longer, cannot.
+#[test]
+fn slurm_leaves_no_half_written_job_when_a_write_fails() {
+    let mut parent = scratch("slurm_write");
+    let dir_len = 4086; // `…/job.slurm/logs` is 4091 bytes, `…/job.slurm/shards.sbatch` 4100
+    while parent.as_os_str().len() + 1 + "job.slurm".len() < dir_len {
+        let room = dir_len - parent.as_os_str().len() - 1 - "job.slurm".len();
+        // Each component under 255 bytes, the last one fills the length exactly.
+        let k = if room > 201 { 200 } else { room - 1 };
+        parent.push("a".repeat(k));
+    }
+    assert_eq!(parent.join("job.slurm").as_os_str().len(), dir_len);
+    std::fs::create_dir_all(&parent).unwrap();
+    let study = repo("studies/paper-quick.yaml");
+    let out = parent.join("job");
+    let o = spurlab(&["slurm", s(&study), "--shards", "2", "--out", s(&out)]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("shards.sbatch") && !err.contains("panicked"),
+        "{err}"
+    );
+    assert!(
+        !parent.join("job.slurm").exists(),
+        "left a half-written job"
+    );
+}

@@ -132,7 +132,10 @@ impl Progress {
     pub fn message(&self, text: &str) {
         match self.mode {
             ProgressMode::Log => self.write_line(text),
-            ProgressMode::Bar | ProgressMode::Silent => eprintln!("{text}"),
+            // Best effort, as the log: a closed stderr must not panic the run.
+            ProgressMode::Bar | ProgressMode::Silent => {
+                let _ = writeln!(std::io::stderr(), "{text}");
+            }
         }
     }
 

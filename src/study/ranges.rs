@@ -136,13 +136,38 @@ pub const RANGES: &[Range] = &[
         why: "the model is underdamped (ζ < 1); measured mesh damping ratios are 0.01–0.1",
     },
     Range {
-        key: "dynamics.sweep.rpm_max",
+        key: "dynamics.sweep.rpm_min, rpm_max",
         min: 0.0,
         max: 1.0e6,
-        usual_min: 0.0,
+        usual_min: 1.0,
         usual_max: 1.0e5,
         open_min: true,
-        why: "pinion speed; beyond 10⁵ rpm no spur gear runs (pitch-line speeds of km/s)",
+        why: "pinion speed, rpm_min ≤ rpm_max; beyond 10⁵ rpm no spur gear runs (pitch-line speeds \
+              of km/s); below 1 rpm the mesh is quasi-static (Ω = z₁·2πn/(60 ω_n), 10⁻⁴ for the \
+              paper's pair), the STE is the answer",
+    },
+    Range {
+        key: "dynamics.sweep.initial.x_bar",
+        min: -1000.0,
+        max: 1000.0,
+        usual_min: -2.0,
+        usual_max: 2.0,
+        open_min: false,
+        why: "x̄ = x/b, b the half backlash: −1 < x̄ < 1 is free flight in the backlash, x̄ = 1 + \
+              δ/b a drive-flank deflection δ (the static one, x̄_s = 1 + δ_s/b). A perturbed start \
+              is near the mesh: beyond ±2 it deflects the teeth by more than half the backlash; \
+              beyond 1000 by 0.1 mm even at the smallest backlash the model takes (2b = 20/λ, 0.2 \
+              µm at the paper's λ), past the linear contact's 0.02 module at module 5 mm",
+    },
+    Range {
+        key: "dynamics.sweep.initial.v_bar",
+        min: -1000.0,
+        max: 1000.0,
+        usual_min: -2.0,
+        usual_max: 2.0,
+        open_min: false,
+        why: "v̄ = x̄' = ẋ/(b ω_n): released at v̄, the teeth hit and compress by ≈ v̄ (in \
+              magnitude) half backlashes (½v̄² = ½ȳ² at k̄ ≈ 1), so bounded as x̄",
     },
     Range {
         key: "tolerance.involute_band_um",
@@ -373,5 +398,26 @@ mod tests {
         assert_eq!(w.len(), 1);
         assert!(check("pair.*.poisson_ratio", "p", 0.0, &mut w).is_err());
         assert!(check("pair.*.poisson_ratio", "p", f64::NAN, &mut w).is_err());
+    }
+
+    #[test]
+    fn a_start_beyond_the_mesh_is_warned_about_far_beyond_refused() {
+        let key = "dynamics.sweep.initial.x_bar";
+        let field = "objectives.e.sweep.initial.x_bar";
+        let mut w = Vec::new();
+        for x in [0.0, -1.0, 1.06, 2.0] {
+            check(key, field, x, &mut w).unwrap();
+        }
+        assert!(w.is_empty(), "{w:?}");
+        check(key, field, 5.0, &mut w).unwrap();
+        check("dynamics.sweep.initial.v_bar", "v", -3.0, &mut w).unwrap();
+        assert_eq!(w.len(), 2);
+        assert_eq!(w[0].field, field);
+        let e = check(key, field, 1e4, &mut w).unwrap_err().to_string();
+        assert!(e.contains(field) && e.contains("half backlash"), "{e}");
+        let slow = "dynamics.sweep.rpm_min, rpm_max";
+        check(slow, "dynamics.sweep.rpm_min", 0.5, &mut w).unwrap();
+        assert_eq!(w.len(), 3);
+        assert!(check(slow, "dynamics.sweep.rpm_min", 0.0, &mut w).is_err());
     }
 }

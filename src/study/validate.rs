@@ -66,7 +66,13 @@ pub fn from_raw(raw: &RawStudy) -> Result<Study> {
     let dynamics = dynamics(&raw.dynamics, &mut warnings)?;
     backlash(&pair, dynamics.lambda)?;
     let max_harmonics = (ste.positions - 1) / 2;
-    let objectives = objectives(&raw.objectives, &loads, max_harmonics, &dynamics)?;
+    let objectives = objectives(
+        &raw.objectives,
+        &loads,
+        max_harmonics,
+        &dynamics,
+        &mut warnings,
+    )?;
     let optimizers = optimizers(&raw.optimizers)?;
     ranges::count("cases", raw.cases.len(), 1, ranges::MAX_ENTRIES)?;
     let tolerance = raw
@@ -595,6 +601,7 @@ pub const MAX_SPEEDS: usize = 10_000;
 fn sweep_settings(
     settings: crate::dynamics::SweepSettings,
     field: &str,
+    warnings: &mut Vec<Warning>,
 ) -> Result<crate::dynamics::SweepSettings> {
     check(
         settings.speeds <= MAX_SPEEDS,
@@ -610,6 +617,29 @@ fn sweep_settings(
         ranges::count_u64(&format!("{field}.{key}"), v, max)?;
     }
     settings.validate().map_err(|e| dynamics_error(e, field))?;
+    let speed = "dynamics.sweep.rpm_min, rpm_max";
+    ranges::check(
+        speed,
+        &format!("{field}.rpm_min"),
+        settings.rpm_min,
+        warnings,
+    )?;
+    ranges::check(
+        speed,
+        &format!("{field}.rpm_max"),
+        settings.rpm_max,
+        warnings,
+    )?;
+    if let crate::dynamics::Initial::Perturbed { x_bar, v_bar } = settings.initial {
+        for (key, v) in [("x_bar", x_bar), ("v_bar", v_bar)] {
+            ranges::check(
+                &format!("dynamics.sweep.initial.{key}"),
+                &format!("{field}.initial.{key}"),
+                v,
+                warnings,
+            )?;
+        }
+    }
     Ok(settings)
 }
 
@@ -658,17 +688,11 @@ fn dynamics(raw: &RawDynamics, warnings: &mut Vec<Warning>) -> Result<DynamicsSe
         raw.damping_ratio,
         warnings,
     )?;
-    ranges::check(
-        "dynamics.sweep.rpm_max",
-        "dynamics.sweep.rpm_max",
-        raw.sweep.rpm_max,
-        warnings,
-    )?;
     positive(raw.lambda_per_m, "dynamics.lambda_per_m")?;
     Ok(DynamicsSettings {
         damping_ratio: raw.damping_ratio,
         lambda: raw.lambda_per_m,
-        sweep: sweep_settings(raw.sweep, "dynamics.sweep")?,
+        sweep: sweep_settings(raw.sweep, "dynamics.sweep", warnings)?,
         frf: frf_settings(raw.frf, "dynamics.frf")?,
     })
 }
@@ -678,6 +702,7 @@ fn patched_sweep(
     base: &crate::dynamics::SweepSettings,
     changes: &serde_yaml::Mapping,
     field: &str,
+    warnings: &mut Vec<Warning>,
 ) -> Result<crate::dynamics::SweepSettings> {
     let mut value = serde_yaml::to_value(base).expect("sweep settings serialize");
     let map = value.as_mapping_mut().expect("settings are a mapping");
@@ -686,7 +711,7 @@ fn patched_sweep(
     }
     let settings =
         serde_yaml::from_value(value).map_err(|e| StudyError::invalid(field, e.to_string()))?;
-    sweep_settings(settings, field)
+    sweep_settings(settings, field, warnings)
 }
 
 /// Refuses a list that names the same thing twice: a load counted twice in a mean, a case
@@ -730,6 +755,7 @@ fn objectives(
     loads: &[Load],
     max_harmonics: usize,
     dynamics: &DynamicsSettings,
+    warnings: &mut Vec<Warning>,
 ) -> Result<BTreeMap<String, Objective>> {
     let sweep = &dynamics.sweep;
     raw.iter()
@@ -774,7 +800,7 @@ fn objectives(
                 "only `dte_rms_worst_stable` takes a frequency response",
             )?;
             let sweep = match &o.sweep {
-                Some(changes) => patched_sweep(sweep, changes, &f("sweep"))?,
+                Some(changes) => patched_sweep(sweep, changes, &f("sweep"), warnings)?,
                 None => *sweep,
             };
             let frf = match &o.frf {
