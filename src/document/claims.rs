@@ -45,6 +45,15 @@ impl Verdict {
         }
     }
 
+    /// The verdict of a claim that holds or not, without a tie.
+    fn holds(matches: bool) -> Self {
+        if matches {
+            Verdict::Agrees
+        } else {
+            Verdict::Differs
+        }
+    }
+
     /// The verdict of a claim made of parts: all hold, none holds, or some.
     fn of(parts: &[Order]) -> Self {
         if parts.iter().all(|p| *p == Order::Holds) {
@@ -191,11 +200,7 @@ fn geometry_check(doc: &Doc) -> Option<Check> {
             worst.0
         ),
         tolerance: "every value within 0.05 % (the paper rounds to 4–5 digits)".into(),
-        verdict: if matches {
-            Verdict::Agrees
-        } else {
-            Verdict::Differs
-        },
+        verdict: Verdict::holds(matches),
         cause: if matches {
             String::new()
         } else {
@@ -376,11 +381,7 @@ fn relief_magnitude_check(doc: &Doc) -> Option<Check> {
             super::doc::model_name(doc.study.ste.fe.model)
         ),
         tolerance: "both within ±25 %".into(),
-        verdict: if matches {
-            Verdict::Agrees
-        } else {
-            Verdict::Differs
-        },
+        verdict: Verdict::holds(matches),
         cause,
     })
 }
@@ -529,11 +530,7 @@ fn cost_check(doc: &Doc) -> Option<Check> {
         tolerance: "the static optimization takes less than half the time of the dynamic one, \
                     by the same method"
             .into(),
-        verdict: if matches {
-            Verdict::Agrees
-        } else {
-            Verdict::Differs
-        },
+        verdict: Verdict::holds(matches),
         cause: if matches {
             String::new()
         } else {
