@@ -440,24 +440,12 @@ fn a_benchmark_of_an_unknown_case_or_a_budget_too_small_is_rejected() {
 
 use std::path::{Path, PathBuf};
 
+use crate::util::{repo, s};
 use serde_json::Value;
-
-fn repo(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
-}
 
 /// A scratch folder for one test (cleared first).
 fn scratch(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .join("hostile")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
+    crate::util::scratch_dir("hostile", name)
 }
 
 /// Runs `spurlab args` and checks exit 2, no panic, and every needle in stderr.

@@ -54,12 +54,7 @@ fn browser(test: &str) -> Option<PathBuf> {
 }
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .join("browser")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    crate::util::scratch_dir("browser", name)
 }
 
 /// Runs headless Chromium on `page` with `args`, as root-safe as CI needs, in a fresh profile.

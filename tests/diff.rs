@@ -3,24 +3,12 @@ use std::process::Output;
 
 use serde_json::Value;
 
+use crate::util::{repo, s};
 use crate::util::{scratch_study, spurlab};
-
-fn repo(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
-}
 
 /// A scratch folder for one test (cleared first).
 fn scratch(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .join("diff")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
+    crate::util::scratch_dir("diff", name)
 }
 
 fn stdout(o: &Output) -> String {

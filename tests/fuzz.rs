@@ -19,6 +19,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+use crate::util::repo;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde_json::Value;
@@ -29,10 +30,6 @@ const DEFAULT_CASES: usize = 300;
 const CASE_TIMEOUT: Duration = Duration::from_secs(10);
 /// The content of the file outside the input that no output may hold.
 const CANARY: &str = "spurlab-fuzz-canary-7d1f";
-
-fn repo(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
-}
 
 /// Numbers, strings and structures that a field should not take.
 const HOSTILE: &[&str] = &[

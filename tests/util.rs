@@ -1,6 +1,6 @@
 //! Helpers: run the binary, write scratch studies.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Output;
 
 /// The paper's study text.
@@ -68,4 +68,24 @@ pub fn pair_study(name: &str, pair: &str, torque_nm: f64) -> String {
 pub fn twin_pair(gear: &str, a_mm: f64, j_um: Option<f64>) -> String {
     let backlash = j_um.map_or(String::new(), |j| format!("  normal_backlash_um: {j}\n"));
     format!("  center_distance_mm: {a_mm}\n{backlash}  pinion: {gear}\n  gear: {gear}")
+}
+
+/// A path inside the repository.
+pub fn repo(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+}
+
+/// A scratch folder `group/name` for one test, cleared first.
+pub fn scratch_dir(group: &str, name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join(group)
+        .join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A path as the `&str` a command line takes.
+pub fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
 }
