@@ -150,8 +150,11 @@ fn objective_cost(study: &Study, name: &str) -> f64 {
     let objective = &study.objectives[name];
     let sweep = objective.sweep.speeds as f64 * SPEED_S;
     let per_load = match objective.kind {
-        ObjectiveKind::StePeakToPeak | ObjectiveKind::SteHarmonicMean => STE_S,
-        ObjectiveKind::DteRmsMean => STE_S + sweep,
+        ObjectiveKind::StePeakToPeak
+        | ObjectiveKind::SteHarmonicMean
+        | ObjectiveKind::RootStressMax
+        | ObjectiveKind::ContactStressMax => STE_S,
+        ObjectiveKind::DteRmsMean | ObjectiveKind::DynamicFactorMean => STE_S + sweep,
         ObjectiveKind::DteRmsWorstStable => STE_S + (1.0 + FRF_SWEEPS) * sweep,
     };
     // A robust objective evaluates every tolerance sample of every design.

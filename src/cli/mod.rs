@@ -176,6 +176,9 @@ pub fn describe(study: &Study) -> String {
             ObjectiveKind::DteRmsWorstStable => {
                 "speed-averaged largest DTE RMS of the stable responses".to_string()
             }
+            ObjectiveKind::RootStressMax => "largest root stress of both gears".to_string(),
+            ObjectiveKind::ContactStressMax => "largest contact stress".to_string(),
+            ObjectiveKind::DynamicFactorMean => "speed-averaged dynamic factor".to_string(),
         };
         let kind = match &o.quantile {
             Some(q) => format!("{} of the {kind}", q.label()),

@@ -6,7 +6,7 @@ use crate::optimize::MethodName;
 use crate::optimize::benchmark::{Comparison, MethodRuns};
 use crate::report::{Axis, Dash, Figure, PALETTE, Series, Table};
 use crate::results::CaseBenchmark;
-use crate::study::{ObjectiveKind, Study};
+use crate::study::Study;
 
 use super::doc::{and_list, sig};
 
@@ -37,8 +37,9 @@ fn target_label(c: &Comparison, k: usize) -> String {
 const TARGET_DASH: [Dash; 3] = [Dash::Solid, Dash::Dotted, Dash::Dashed];
 
 fn unit(study: &Study, objective: &str) -> &'static str {
-    match study.objectives.get(objective).map(|o| o.kind) {
-        Some(ObjectiveKind::StePeakToPeak | ObjectiveKind::SteHarmonicMean) => " µm",
+    match study.objectives.get(objective).map(|o| o.kind.unit()) {
+        Some("µm") => " µm",
+        Some("MPa") => " MPa",
         _ => "",
     }
 }

@@ -5,7 +5,6 @@
 use crate::gear::Relief;
 use crate::report::{Axis, Dash, Figure, PALETTE, Section, Series, Table};
 use crate::results::{Optimization, ReliefTable4};
-use crate::study::ObjectiveKind;
 
 use super::appendix::Appendix;
 use super::doc::{Doc, GREY, and_list, sig};
@@ -16,10 +15,10 @@ const RELIEF_POINTS: usize = 200;
 
 /// The unit of an objective's value.
 pub(super) fn objective_unit(doc: &Doc, objective: &str) -> &'static str {
-    match doc.study.objectives.get(objective).map(|o| o.kind) {
-        Some(ObjectiveKind::StePeakToPeak | ObjectiveKind::SteHarmonicMean) => "µm",
-        _ => "",
-    }
+    doc.study
+        .objectives
+        .get(objective)
+        .map_or("", |o| o.kind.unit())
 }
 
 /// "3.39 µm" or "0.0207".

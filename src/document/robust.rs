@@ -326,6 +326,15 @@ fn lower_first_measure(o: &crate::study::Objective) -> String {
         crate::study::ObjectiveKind::DteRmsWorstStable => {
             format!("the speed-averaged worst stable DTE RMS{over}")
         }
+        crate::study::ObjectiveKind::RootStressMax => {
+            format!("the largest root stress of both gears{over}")
+        }
+        crate::study::ObjectiveKind::ContactStressMax => {
+            format!("the largest contact stress{over}")
+        }
+        crate::study::ObjectiveKind::DynamicFactorMean => {
+            format!("the speed-averaged dynamic factor{over}")
+        }
     }
 }
 

@@ -56,6 +56,7 @@ use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
 
 use super::evaluator::Evaluator;
+use super::feasibility::{Score, ranking_values};
 use super::{
     Bounds, Generation, MethodName, Objective, OptimizationResult, OptimizeError, Run, StopReason,
 };
@@ -302,7 +303,7 @@ fn one_run(
     let mut p_c = DVector::<f64>::zeros(n);
     let history_length = 10 + (30 * n).div_ceil(lambda);
     let mut best_history: Vec<f64> = Vec::new();
-    let mut run_best = f64::INFINITY;
+    let mut run_best: Option<Score> = None;
 
     let mut generation = 0usize;
     let stop = loop {
@@ -345,7 +346,8 @@ fn one_run(
                     .collect()
             })
             .collect();
-        let values = evaluator.evaluate(&points);
+        let scores = evaluator.evaluate(&points);
+        let values = ranking_values(&scores);
         observe(
             evaluator
                 .history()
@@ -354,7 +356,9 @@ fn one_run(
         );
         let mut order: Vec<usize> = (0..lambda).collect();
         order.sort_by(|&i, &j| values[i].total_cmp(&values[j]));
-        run_best = run_best.min(values[order[0]]);
+        if run_best.is_none_or(|b: Score| scores[order[0]].cmp_deb(&b).is_lt()) {
+            run_best = Some(scores[order[0]]);
+        }
 
         // Mean, paths, step size, covariance.
         let y_w = order[..p.mu]
@@ -424,7 +428,9 @@ fn one_run(
         population: lambda,
         generations: generation,
         requests: evaluator.requests() - requests_before,
-        best: run_best.is_finite().then_some(run_best),
+        best: run_best
+            .map(|b| b.objective)
+            .filter(|objective| objective.is_finite()),
         stop,
     }
 }

@@ -45,6 +45,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::evaluator::Evaluator;
+use super::feasibility::ranking_values;
 use super::{
     Bounds, Generation, MethodName, Objective, OptimizationResult, OptimizeError, Run, StopReason,
     check_probability,
@@ -164,14 +165,14 @@ pub(crate) fn run(
     let np = s.population;
     let mut evaluator = Evaluator::new(objective);
     let mut evaluate = |points: &[Vec<f64>], evaluator: &mut Evaluator| {
-        let values = evaluator.evaluate(points);
+        let scores = evaluator.evaluate(points);
         observe(
             evaluator
                 .history()
                 .last()
                 .expect("a generation was recorded"),
         );
-        values
+        scores
     };
     let mut population: Vec<Vec<f64>> = (0..np as u64)
         .map(|i| {
@@ -181,12 +182,12 @@ pub(crate) fn run(
                 .collect()
         })
         .collect();
-    let mut values = evaluate(&population, &mut evaluator);
+    let mut scores = evaluate(&population, &mut evaluator);
     let mut generations = 1;
     let stop = loop {
-        let (lo, hi) = values
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+        let (lo, hi) = ranking_values(&scores)
+            .into_iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
                 (lo.min(v), hi.max(v))
             });
         if hi - lo < s.tol_fun {
@@ -196,7 +197,7 @@ pub(crate) fn run(
             break StopReason::Budget;
         }
         let best = (0..np)
-            .min_by(|&a, &b| values[a].total_cmp(&values[b]))
+            .min_by(|&a, &b| scores[a].cmp_deb(&scores[b]))
             .expect("a population");
         let trials: Vec<Vec<f64>> = (0..np)
             .map(|i| {
@@ -204,11 +205,11 @@ pub(crate) fn run(
                 trial(&population, i, best, bounds, s, &mut rng)
             })
             .collect();
-        let trial_values = evaluate(&trials, &mut evaluator);
-        for (i, (u, fu)) in trials.into_iter().zip(trial_values).enumerate() {
-            if fu <= values[i] {
+        let trial_scores = evaluate(&trials, &mut evaluator);
+        for (i, (u, su)) in trials.into_iter().zip(trial_scores).enumerate() {
+            if su.cmp_deb(&scores[i]).is_le() {
                 population[i] = u;
-                values[i] = fu;
+                scores[i] = su;
             }
         }
         generations += 1;

@@ -4,15 +4,22 @@ use std::collections::{HashMap, HashSet};
 
 use rayon::prelude::*;
 
-use super::{Failure, Generation, MethodName, Objective, OptimizationResult, OptimizeError, Run};
+use super::feasibility::Score;
+use super::{
+    Failure, Generation, Infeasible, MethodName, Objective, OptimizationResult, OptimizeError, Run,
+};
 
 /// Evaluates batches of points, remembering every value by the bit pattern of the point.
 pub(crate) struct Evaluator<'a> {
     objective: &'a dyn Objective,
-    /// Value of each point seen (+∞ for a failure), keyed by `f64::to_bits` of its coordinates.
-    memo: HashMap<Vec<u64>, f64>,
+    /// Score of each point seen ([`Score::FAILED`] for a failure), keyed by `f64::to_bits` of
+    /// its coordinates.
+    memo: HashMap<Vec<u64>, Score>,
     requests: usize,
-    best: Option<(f64, Vec<f64>)>,
+    /// The best point by Deb's rules: its score, parameters and constraint values.
+    best: Option<(Score, Vec<f64>, Vec<f64>)>,
+    /// The least-violating point of the first generation when none of it is feasible.
+    first_infeasible: Option<Infeasible>,
     failures: Vec<Failure>,
     history: Vec<Generation>,
 }
@@ -28,16 +35,18 @@ impl<'a> Evaluator<'a> {
             memo: HashMap::new(),
             requests: 0,
             best: None,
+            first_infeasible: None,
             failures: Vec::new(),
             history: Vec::new(),
         }
     }
 
-    /// Values of `points` (+∞ where the evaluation failed), in order. Points not met before
-    /// are evaluated in parallel, each once even if repeated within the batch; the memo, the
-    /// best point and the failure list are then updated sequentially in batch order, so the
-    /// outcome does not depend on the thread count. Appends the generation to the history.
-    pub(crate) fn evaluate(&mut self, points: &[Vec<f64>]) -> Vec<f64> {
+    /// Scores of `points` ([`Score::FAILED`] where the evaluation failed), in order. Points not
+    /// met before are evaluated in parallel, each once even if repeated within the batch; the
+    /// memo, the best point (by Deb's rules) and the failure list are then updated sequentially
+    /// in batch order, so the outcome does not depend on the thread count. Appends the
+    /// generation to the history.
+    pub(crate) fn evaluate(&mut self, points: &[Vec<f64>]) -> Vec<Score> {
         let generation = self.history.len();
         self.requests += points.len();
         let keys: Vec<Vec<u64>> = points.iter().map(|x| key(x)).collect();
@@ -49,21 +58,26 @@ impl<'a> Evaluator<'a> {
             }
         }
         let objective = self.objective;
-        let outcomes: Vec<Result<f64, String>> = fresh
+        let outcomes: Vec<Result<(f64, Vec<f64>), String>> = fresh
             .par_iter()
-            .map(|(x, _)| match objective.evaluate(x) {
-                Ok(v) if v.is_finite() => Ok(v),
-                Ok(v) => Err(format!("non-finite objective value {v}")),
+            .map(|(x, _)| match objective.evaluate_constrained(x) {
+                Ok((v, g)) if v.is_finite() => Ok((v, g)),
+                Ok((v, _)) => Err(format!("non-finite objective value {v}")),
                 Err(message) => Err(message),
             })
             .collect();
         for ((x, k), outcome) in fresh.into_iter().zip(outcomes) {
-            let value = match outcome {
-                Ok(v) => {
-                    if self.best.as_ref().is_none_or(|(b, _)| v < *b) {
-                        self.best = Some((v, x.clone()));
+            let score = match outcome {
+                Ok((v, g)) => {
+                    let score = Score::new(v, &g);
+                    if self
+                        .best
+                        .as_ref()
+                        .is_none_or(|(b, _, _)| score.cmp_deb(b).is_lt())
+                    {
+                        self.best = Some((score, x.clone(), g));
                     }
-                    v
+                    score
                 }
                 Err(message) => {
                     self.failures.push(Failure {
@@ -71,21 +85,30 @@ impl<'a> Evaluator<'a> {
                         parameters: x.clone(),
                         message,
                     });
-                    f64::INFINITY
+                    Score::FAILED
                 }
             };
-            self.memo.insert(k.clone(), value);
+            self.memo.insert(k.clone(), score);
         }
-        let values: Vec<f64> = keys.iter().map(|k| self.memo[k]).collect();
-        let finite: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
+        let scores: Vec<Score> = keys.iter().map(|k| self.memo[k]).collect();
+        if generation == 0 && !scores.iter().any(Score::feasible) {
+            self.first_infeasible = least_violating(points, &scores);
+        }
+        let finite: Vec<f64> = scores
+            .iter()
+            .map(|s| s.objective)
+            .filter(|v| v.is_finite())
+            .collect();
         let mean = (!finite.is_empty()).then(|| finite.iter().sum::<f64>() / finite.len() as f64);
+        let best = self.best.as_ref().map(|(b, _, _)| *b);
         self.history.push(Generation {
             generation,
             evaluations: self.memo.len(),
-            best: self.best.as_ref().map(|(b, _)| *b),
+            best: best.map(|b| b.objective),
+            best_violation: best.map(|b| b.violation).filter(|&v| v > 0.0),
             mean,
         });
-        values
+        scores
     }
 
     /// Points requested so far, repeats included.
@@ -105,7 +128,7 @@ impl<'a> Evaluator<'a> {
         runs: Vec<Run>,
     ) -> Result<OptimizationResult, OptimizeError> {
         let evaluations = self.memo.len();
-        let Some((best_objective, best_parameters)) = self.best else {
+        let Some((best, best_parameters, best_constraints)) = self.best else {
             let (parameters, message) = match self.failures.into_iter().next() {
                 Some(f) => (f.parameters, f.message),
                 None => (Vec::new(), "nothing was evaluated".to_string()),
@@ -120,11 +143,27 @@ impl<'a> Evaluator<'a> {
             method,
             evaluations,
             requests: self.requests,
-            best_objective,
+            best_objective: best.objective,
             best_parameters,
+            best_constraints,
+            first_generation_infeasible: self.first_infeasible,
             history: self.history,
             runs,
             failures: self.failures,
         })
     }
+}
+
+/// The first point of smallest violation among `points` that did not fail; `None` if all did.
+fn least_violating(points: &[Vec<f64>], scores: &[Score]) -> Option<Infeasible> {
+    let (i, s) = scores
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.violation.is_finite())
+        .min_by(|(_, a), (_, b)| a.violation.total_cmp(&b.violation))?;
+    Some(Infeasible {
+        parameters: points[i].clone(),
+        objective: s.objective,
+        violation: s.violation,
+    })
 }

@@ -46,6 +46,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::evaluator::Evaluator;
+use super::feasibility::ranking_values;
 use super::{
     Bounds, Generation, MethodName, Objective, OptimizationResult, OptimizeError, Run, StopReason,
     check_probability,
@@ -206,7 +207,7 @@ pub(crate) fn run(
             .iter()
             .map(|string| decode(string, bounds, s.bits, s.coding))
             .collect();
-        let values = evaluator.evaluate(&points);
+        let values = ranking_values(&evaluator.evaluate(&points));
         observe(
             evaluator
                 .history()

@@ -23,6 +23,14 @@
 //! nothing. A failed evaluation (`Err`) or a non-finite value counts as +∞, the worst, and is
 //! recorded in [`OptimizationResult::failures`]; it never stops the run.
 //!
+//! # Constraints
+//! An objective may return constraint values beside its value
+//! ([`Objective::evaluate_constrained`]). Every method handles them by one rule, Deb's
+//! feasibility rules ([`feasibility`]): feasible beats infeasible, of two infeasible points the
+//! smaller total violation wins, of two feasible points the smaller objective. The GA's fitness,
+//! CMA-ES's ranking and the best point use Deb's fitness within the population; DE's
+//! one-to-one selection compares trial and target by the rules.
+//!
 //! # Determinism
 //! Every random draw comes from `crate::seeds::stream(seed, Stage::Ga | Stage::Cmaes | Stage::De,
 //! path)`
@@ -47,6 +55,7 @@ pub mod benchmark;
 pub mod cmaes;
 pub mod de;
 mod evaluator;
+pub mod feasibility;
 pub mod ga;
 mod result;
 pub mod zoo;
@@ -57,7 +66,9 @@ pub use bounds::Bounds;
 pub use cmaes::CmaesSettings;
 pub use de::DeSettings;
 pub use ga::GaSettings;
-pub use result::{Failure, Generation, MethodName, OptimizationResult, Run, StopReason};
+pub use result::{
+    Failure, Generation, Infeasible, MethodName, OptimizationResult, Run, StopReason,
+};
 
 use serde::{Deserialize, Serialize};
 
@@ -71,6 +82,35 @@ pub trait Objective: Sync {
     fn dim(&self) -> usize;
     /// The objective at `x` (`x.len() == dim()`), or why it could not be computed.
     fn evaluate(&self, x: &[f64]) -> Result<f64, String>;
+    /// The objective and the constraint values `g_j` at `x`, feasible where every `g_j ≤ 0`
+    /// (dimensionless, so that violations add: [`feasibility`]). Default: no constraints.
+    fn evaluate_constrained(&self, x: &[f64]) -> Result<(f64, Vec<f64>), String> {
+        self.evaluate(x).map(|f| (f, Vec::new()))
+    }
+}
+
+/// An [`Objective`] with constraints, made of a closure returning the objective and the
+/// constraint values `g_j` (feasible where ≤ 0).
+pub struct ConstrainedObjective<F> {
+    /// Number of parameters.
+    pub dim: usize,
+    /// The objective and the constraint values.
+    pub f: F,
+}
+
+impl<F> Objective for ConstrainedObjective<F>
+where
+    F: Fn(&[f64]) -> Result<(f64, Vec<f64>), String> + Sync,
+{
+    fn dim(&self) -> usize {
+        self.dim
+    }
+    fn evaluate(&self, x: &[f64]) -> Result<f64, String> {
+        (self.f)(x).map(|(f, _)| f)
+    }
+    fn evaluate_constrained(&self, x: &[f64]) -> Result<(f64, Vec<f64>), String> {
+        (self.f)(x)
+    }
 }
 
 /// An [`Objective`] made of a closure.

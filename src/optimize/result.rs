@@ -37,7 +37,9 @@ impl MethodName {
 /// The outcome of one optimization.
 ///
 /// JSON keys: `"method"`, `"evaluations"`, `"requests"`, `"best_objective"`,
-/// `"best_parameters"`, `"history"`, `"runs"`, `"failures"`.
+/// `"best_parameters"`, `"history"`, `"runs"`, `"failures"`; with constraints also
+/// `"best_constraints"` and, when no point of the first generation was feasible,
+/// `"first_generation_infeasible"`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct OptimizationResult {
     /// The optimizer.
@@ -46,10 +48,19 @@ pub struct OptimizationResult {
     pub evaluations: usize,
     /// Points requested by the optimizer, repeats included (repeats are served from memory).
     pub requests: usize,
-    /// The lowest finite objective value met.
+    /// The objective of the best point by Deb's feasibility rules
+    /// ([`super::feasibility`]): the lowest finite objective met where nothing is constrained.
     pub best_objective: f64,
     /// Where it was met (the first such point), in the units of the box.
     pub best_parameters: Vec<f64>,
+    /// The constraint values `g_j` (feasible where ≤ 0) at the best point; empty without
+    /// constraints.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub best_constraints: Vec<f64>,
+    /// The least-violating point of the first generation, when none of that generation was
+    /// feasible.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub first_generation_infeasible: Option<Infeasible>,
     /// One entry per evaluated generation, in order.
     pub history: Vec<Generation>,
     /// One entry per run: one for the GA and DE, one per restart for CMA-ES.
@@ -65,8 +76,12 @@ pub struct Generation {
     pub generation: usize,
     /// Distinct evaluations so far (cumulative).
     pub evaluations: usize,
-    /// Best objective so far; `None` while no evaluation has succeeded.
+    /// Objective of the best point so far (Deb's rules); `None` while no evaluation has
+    /// succeeded.
     pub best: Option<f64>,
+    /// That point's total constraint violation, when it violates any; absent when feasible.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub best_violation: Option<f64>,
     /// Mean objective of this generation's population over its finite values; `None` if all
     /// of them failed.
     pub mean: Option<f64>,
@@ -108,6 +123,17 @@ pub enum StopReason {
     ConditionCov,
     /// CMA-ES: `σ max D` grew beyond 1e4 σ0 (divergence).
     TolXUp,
+}
+
+/// The least-violating point of a generation none of whose points is feasible.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Infeasible {
+    /// Where, in the units of the box.
+    pub parameters: Vec<f64>,
+    /// Its objective.
+    pub objective: f64,
+    /// Its total violation `Σ max(0, g_j)`, > 0.
+    pub violation: f64,
 }
 
 /// A failed evaluation.

@@ -267,6 +267,48 @@ pub struct Optimization {
     pub history: Vec<Generation>,
     /// Evaluations that failed (they count as worst).
     pub failures: usize,
+    /// The optimization's constraints at the optimum, one per load (and gear for the root
+    /// stress); empty without constraints.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub constraints: Vec<ConstraintValue>,
+    /// When no design of the first generation satisfied the constraints: the least-violating
+    /// one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub first_generation_infeasible: Option<InfeasibleDesign>,
+}
+
+/// One bound of a constraint at the optimum.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct ConstraintValue {
+    /// The measure's key (`root_stress_max`).
+    pub measure: String,
+    /// The load's name.
+    pub load: String,
+    /// `pinion` or `gear` for the root stress.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gear: Option<String>,
+    /// The bound, in the measure's unit (MPa, µm, or none).
+    pub limit: f64,
+    /// The case whose value at this load and gear is the bound, if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limit_from: Option<String>,
+    /// The optimum's value.
+    pub value: f64,
+    /// `value ≤ limit`.
+    pub satisfied: bool,
+    /// Within 1 % of the limit or beyond it: the optimum leans on this bound.
+    pub active: bool,
+}
+
+/// The least-violating design of a first generation none of whose designs was feasible.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct InfeasibleDesign {
+    pub design: Modifications,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lead: Option<LeadTable>,
+    pub objective: f64,
+    /// Its total violation Σ max(0, value/limit − 1).
+    pub violation: f64,
 }
 
 /// Results of one case.

@@ -20,17 +20,18 @@ use rayon::prelude::*;
 
 use crate::error::{Error, Result};
 use crate::fe::ComplianceCache;
-use crate::optimize::{FnObjective, minimize_observed};
+use crate::optimize::{ConstrainedObjective, minimize_observed};
 use crate::report::Progress;
 use crate::seeds::name_word;
 use crate::study::{Case, CaseProfile, Study};
 use crate::tolerance::{MonteCarlo, SampleMeasures};
 
 use crate::results::{
-    CaseResult, CaseRun, DynamicFactors, LeadTable, LoadResult, Modifications, Optimization,
-    ReferenceSte, RunData,
+    CaseResult, CaseRun, DynamicFactors, InfeasibleDesign, LeadTable, LoadResult, Modifications,
+    Optimization, ReferenceSte, RunData,
 };
 
+use super::constraints::{self, Bound};
 use super::design::{Design, DesignSpace};
 use super::engine::Engine;
 use super::units::{Role, Unit};
@@ -160,12 +161,15 @@ fn design(engine: &Engine, name: &str, (done, memo): Known, progress: &Progress)
             ..
         } => {
             let stream = name_word(name);
+            let bounds = constraints::bounds(engine, case, |other| {
+                design(engine, other, (done, &mut *memo), progress)
+            })?;
             // Not named "optimize …": the merged manifest keeps the unit's own stage for that.
             let stage = format!("recompute design of {name} ({optimizer})");
             optimize(
                 engine,
                 case,
-                stream,
+                (stream, &bounds),
                 (objective, optimizer),
                 (*tip_only, *lead),
                 (&stage, progress),
@@ -182,7 +186,7 @@ fn run_case(
     (engine, reference): (&Engine, Option<&Engine>),
     case: &Case,
     stream: u64,
-    known: Known,
+    (done, memo): Known,
     progress: &Progress,
 ) -> Result<CaseRun> {
     let study = engine.study;
@@ -191,19 +195,30 @@ fn run_case(
     let design = match &case.profile {
         CaseProfile::Unmodified => engine.design(&study.relief_box.unmodified()),
         CaseProfile::Fixed(r) => engine.design(r),
-        CaseProfile::FromCase(other) => design(engine, other, known, progress)?,
+        CaseProfile::FromCase(other) => design(engine, other, (done, memo), progress)?,
         CaseProfile::Optimize {
             objective,
             optimizer,
             compare,
             tip_only,
             lead,
+            ..
         } => {
+            let bounds = constraints::bounds(engine, case, |other| {
+                design(engine, other, (done, &mut *memo), progress)
+            })?;
             let run = |name: &str| {
                 let stage = format!("optimize {} ({name})", case.name);
                 let method = (objective.as_str(), name);
                 let space = (*tip_only, *lead);
-                optimize(engine, case, stream, method, space, (&stage, progress))
+                optimize(
+                    engine,
+                    case,
+                    (stream, &bounds),
+                    method,
+                    space,
+                    (&stage, progress),
+                )
             };
             let main = run(optimizer)?;
             for other in compare {
@@ -234,11 +249,12 @@ fn run_case(
 
 /// Optimizes the relief parameters of `case` (all 8, or the 6 without the root magnitudes when
 /// `tip_only`; with `lead`, the free lead crownings too) for `objective` with the optimizer
-/// named `optimizer`, shown as progress stage `stage`; returns the best design.
+/// named `optimizer` under the constraint bounds `bounds`, shown as progress stage `stage`;
+/// returns the best design.
 fn optimize(
     engine: &Engine,
     case: &Case,
-    stream: u64,
+    (stream, bounds_of_constraints): (u64, &[Bound]),
     (objective, optimizer): (&str, &str),
     (tip_only, lead): (bool, bool),
     (stage, progress): (&str, &Progress),
@@ -248,9 +264,17 @@ fn optimize(
     let method = &study.optimizers[optimizer];
     let space = DesignSpace::new(study, tip_only, lead);
     let bounds = space.bounds().map_err(|e| stage_error("optimize", e))?;
-    let f = FnObjective {
+    let f = ConstrainedObjective {
         dim: space.dim(),
-        f: |x: &[f64]| engine.objective_of(objective, &space.design(x)),
+        f: |x: &[f64]| {
+            let design = space.design(x);
+            let value = engine.objective_of(objective, &design)?;
+            let measured = constraints::values(engine, bounds_of_constraints, &design)?;
+            Ok((
+                value,
+                constraints::normalized(bounds_of_constraints, &measured),
+            ))
+        },
     };
     // Progress in requested points; the GA's generations are counted in strings.
     let budget = method.budget() as u64;
@@ -269,6 +293,17 @@ fn optimize(
     stage.finish();
     let design = space.design(&result.best_parameters);
     let relief = design.relief;
+    let at_optimum = constraints::values(engine, bounds_of_constraints, &design)
+        .map_err(|e| stage_error("optimize", format!("case {}: constraints: {e}", case.name)))?;
+    let first_generation_infeasible = result.first_generation_infeasible.as_ref().map(|i| {
+        let d = space.design(&i.parameters);
+        InfeasibleDesign {
+            design: Modifications::from(&d.relief),
+            lead: LeadTable::of(&d.leads),
+            objective: i.objective,
+            violation: i.violation,
+        }
+    });
     let out = Optimization {
         optimizer: optimizer.to_string(),
         method: serde_json::to_value(result.method)
@@ -283,6 +318,8 @@ fn optimize(
         best_lead: LeadTable::of(&design.leads),
         history: result.history,
         failures: result.failures.len(),
+        constraints: constraints::record(engine, bounds_of_constraints, &at_optimum),
+        first_generation_infeasible,
     };
     Ok((design, out))
 }

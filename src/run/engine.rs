@@ -245,7 +245,54 @@ impl<'a> Engine<'a> {
                     gear_frf(&mesh, &objective.frf, &[&sw], &[]).map_err(|e| e.to_string())?;
                 Ok(worst_stable_mean(&frf, &[&sw]))
             }),
+            ObjectiveKind::RootStressMax => self.mean_over_points(objective, |point| {
+                let [p, g] = self.stress_of(&ste(point)?)?.root_stress_max_mpa;
+                Ok(p.max(g))
+            }),
+            ObjectiveKind::ContactStressMax => self.mean_over_points(objective, |point| {
+                Ok(self.stress_of(&ste(point)?)?.contact_stress_max_mpa)
+            }),
+            ObjectiveKind::DynamicFactorMean => self.mean_over_points(objective, |point| {
+                let sw = self.sweep(&ste(point)?, &objective.sweep)?;
+                mean_dynamic_factor(&sw)
+            }),
         }
+    }
+
+    /// [`Self::stress`], or why there is none.
+    fn stress_of(&self, ste: &SteResult) -> Result<ToothStress, String> {
+        self.stress(ste)
+            .ok_or_else(|| "the compliance model has no root-stress tables".to_string())
+    }
+
+    /// The measure `kind` of `design` at load `load` (an index into the study's loads) alone,
+    /// with the study's settings (7 STE harmonics, `dynamics.sweep`, `dynamics.frf`): the root
+    /// stress of each gear (pinion, gear), one value for every other measure. The constraints'
+    /// measure ([`super::constraints`]).
+    pub fn measure_at(
+        &self,
+        kind: ObjectiveKind,
+        design: &Design,
+        load: usize,
+    ) -> Result<Vec<f64>, String> {
+        if kind == ObjectiveKind::RootStressMax {
+            let (ste, _) = self.design_ste(design, &self.study.loads[load])?;
+            return Ok(self.stress_of(&ste)?.root_stress_max_mpa.to_vec());
+        }
+        let study = self.study;
+        let objective = Objective {
+            name: format!("{} at {}", kind.key(), study.loads[load].name),
+            title: String::new(),
+            kind,
+            loads: vec![load],
+            misalignments: None,
+            harmonics: crate::study::DEFAULT_OBJECTIVE_HARMONICS
+                .min((study.ste.positions - 1) / 2),
+            sweep: study.dynamics.sweep,
+            frf: study.dynamics.frf,
+            quantile: None,
+        };
+        Ok(vec![self.nominal_objective(&objective, design)?])
     }
 
     /// The mean over the objective's loads and misalignments ([`Self::points`]) of
@@ -305,8 +352,12 @@ impl<'a> Engine<'a> {
         let pick: fn(&SteObjectives) -> f64 = match objective.kind {
             ObjectiveKind::StePeakToPeak => |o| o.peak_to_peak,
             ObjectiveKind::SteHarmonicMean => |o| o.mean_harmonic_amplitude,
-            ObjectiveKind::DteRmsMean | ObjectiveKind::DteRmsWorstStable => {
-                return Err(format!("objective {} is not static", objective.name));
+            ObjectiveKind::DteRmsMean
+            | ObjectiveKind::DteRmsWorstStable
+            | ObjectiveKind::RootStressMax
+            | ObjectiveKind::ContactStressMax
+            | ObjectiveKind::DynamicFactorMean => {
+                return Err(format!("objective {} is not an STE measure", objective.name));
             }
         };
         let points = self.points(objective);
@@ -405,12 +456,29 @@ impl<'a> Engine<'a> {
                     &sample,
                 )
             }
-            ObjectiveKind::DteRmsWorstStable => Err(format!(
-                "objective {}: a quantile of the worst stable response is not offered",
-                objective.name
+            ObjectiveKind::DteRmsWorstStable
+            | ObjectiveKind::RootStressMax
+            | ObjectiveKind::ContactStressMax
+            | ObjectiveKind::DynamicFactorMean => Err(format!(
+                "objective {}: a quantile of {} is not offered",
+                objective.name,
+                objective.kind.key()
             )),
         }
     }
+}
+
+/// The dynamic factor K_v of `sweep` averaged over the speeds that have one (every speed
+/// with a steady response), or why there is none.
+fn mean_dynamic_factor(sweep: &Sweep) -> Result<f64, String> {
+    let factors: Vec<f64> = crate::dynamics::mesh_force::sweep_dynamic_factors(&[sweep])
+        .into_iter()
+        .flatten()
+        .collect();
+    if factors.is_empty() {
+        return Err("no speed of the sweep has a dynamic factor".to_string());
+    }
+    Ok(factors.iter().sum::<f64>() / factors.len() as f64)
 }
 
 /// What departs from a straight, aligned face for `leads` at `misalignment` (m); `None` where

@@ -11,6 +11,7 @@
 
 mod benchmark;
 mod cases;
+mod constraints;
 mod design;
 mod engine;
 mod preflight;

@@ -31,7 +31,9 @@ use crate::gear::{LeadModification, Pair, Relief, ReliefShape};
 pub use file::{MAX_ARCHIVE_MEMBER_BYTES, MAX_STUDY_BYTES, read_regular};
 pub use nesting::{MAX_NESTING, too_deep};
 pub use starter::{StarterPair, starter_study};
-pub use validate::{MAX_NAME_LEN, MAX_POSITIONS, MAX_SPEEDS, from_raw};
+pub use validate::{
+    DEFAULT_OBJECTIVE_HARMONICS, MAX_NAME_LEN, MAX_POSITIONS, MAX_SPEEDS, from_raw,
+};
 
 /// A study that failed to load. Exit status 2 at the command line.
 #[derive(Debug, thiserror::Error)]
@@ -356,7 +358,54 @@ pub enum CaseProfile {
         tip_only: bool,
         /// The lead crowning of each gear whose box gives a range is free too.
         lead: bool,
+        /// Constraints on the optimum, at each of the case's loads.
+        #[serde(skip_serializing_if = "Vec::is_empty")]
+        constraints: Vec<Constraint>,
     },
+}
+
+/// A constraint on an optimization: `measure` at each of the case's loads alone (the root
+/// stress of each gear on its own) at most `limit`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Constraint {
+    pub measure: ObjectiveKind,
+    pub limit: Limit,
+}
+
+/// The bound of a [`Constraint`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Limit {
+    /// The named case's value at the same load (and gear).
+    Case(String),
+    /// A number in the measure's unit (MPa, µm, or none).
+    Value(f64),
+}
+
+impl ObjectiveKind {
+    /// The measure's unit in results and reports: `MPa`, `µm`, or empty (dimensionless).
+    pub fn unit(self) -> &'static str {
+        match self {
+            ObjectiveKind::StePeakToPeak | ObjectiveKind::SteHarmonicMean => "µm",
+            ObjectiveKind::RootStressMax | ObjectiveKind::ContactStressMax => "MPa",
+            ObjectiveKind::DteRmsMean
+            | ObjectiveKind::DteRmsWorstStable
+            | ObjectiveKind::DynamicFactorMean => "",
+        }
+    }
+
+    /// The key as written in a study (`root_stress_max`).
+    pub fn key(self) -> &'static str {
+        match self {
+            ObjectiveKind::StePeakToPeak => "ste_peak_to_peak",
+            ObjectiveKind::SteHarmonicMean => "ste_harmonic_mean",
+            ObjectiveKind::DteRmsMean => "dte_rms_mean",
+            ObjectiveKind::DteRmsWorstStable => "dte_rms_worst_stable",
+            ObjectiveKind::RootStressMax => "root_stress_max",
+            ObjectiveKind::ContactStressMax => "contact_stress_max",
+            ObjectiveKind::DynamicFactorMean => "dynamic_factor_mean",
+        }
+    }
 }
 
 impl CaseProfile {

@@ -443,6 +443,12 @@ pub enum RawObjectiveKind {
     /// The largest RMS among the stable responses at each speed (the frequency response's
     /// stable orbits and the sweep's attractors), averaged over the sweep's speeds.
     DteRmsWorstStable,
+    /// The largest FE root stress (MPa) over the positions and both gears.
+    RootStressMax,
+    /// The largest Hertzian contact pressure (MPa) over the positions.
+    ContactStressMax,
+    /// The dynamic factor K_v of the sweep averaged over its speeds.
+    DynamicFactorMean,
 }
 
 /// A named objective: a measure, averaged over loads.
@@ -586,6 +592,34 @@ pub struct RawOptimize {
     /// Default false.
     #[serde(default)]
     pub lead: bool,
+    /// Constraints the optimum must satisfy at each of the case's loads. Default none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub constraints: Vec<RawConstraint>,
+}
+
+/// A constraint on a case's optimization: `measure` (an objective kind, at each of the case's
+/// loads alone; the root stress of each gear on its own) at most a limit. The limit is given
+/// by exactly one key: `at_most: case A` (that case's value at the same load and gear),
+/// `at_most_mpa` (stresses), `at_most_um` (STE measures) or `at_most` with a number
+/// (dimensionless measures: the DTE RMS in units of b, the dynamic factor).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawConstraint {
+    pub measure: RawObjectiveKind,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub at_most: Option<RawLimit>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub at_most_mpa: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub at_most_um: Option<f64>,
+}
+
+/// `at_most`: a number, or `case NAME`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(untagged)]
+pub enum RawLimit {
+    Value(f64),
+    Case(String),
 }
 
 /// One case: which profile, which loads, what follows.

@@ -63,7 +63,7 @@ pub(super) fn with_defaults(raw: &RawStudy, study: &Study) -> RawStudy {
             RawObjectiveKind::SteHarmonicMean => {
                 o.harmonics.get_or_insert(v.harmonics);
             }
-            RawObjectiveKind::DteRmsMean => {
+            RawObjectiveKind::DteRmsMean | RawObjectiveKind::DynamicFactorMean => {
                 // The whole sweep, not the changes: `dynamics.sweep` may change later.
                 if let Ok(serde_yaml::Value::Mapping(m)) = serde_yaml::to_value(v.sweep) {
                     o.sweep = Some(m);
@@ -77,7 +77,9 @@ pub(super) fn with_defaults(raw: &RawStudy, study: &Study) -> RawStudy {
                     o.frf = Some(m);
                 }
             }
-            RawObjectiveKind::StePeakToPeak => {}
+            RawObjectiveKind::StePeakToPeak
+            | RawObjectiveKind::RootStressMax
+            | RawObjectiveKind::ContactStressMax => {}
         }
     }
     if let (Some(t), Some(v)) = (&mut r.tolerance, &study.tolerance) {
@@ -178,11 +180,11 @@ mod tests {
                 use super::RawObjectiveKind::*;
                 match v.kind {
                     SteHarmonicMean => assert!(v.harmonics.is_some(), "{name}: {o}"),
-                    DteRmsMean => assert!(v.sweep.is_some(), "{name}: {o}"),
+                    DteRmsMean | DynamicFactorMean => assert!(v.sweep.is_some(), "{name}: {o}"),
                     DteRmsWorstStable => {
                         assert!(v.sweep.is_some() && v.frf.is_some(), "{name}: {o}")
                     }
-                    StePeakToPeak => {}
+                    StePeakToPeak | RootStressMax | ContactStressMax => {}
                 }
             }
             let left: Vec<&String> = found.iter().filter(|p| !allowed(p)).collect();

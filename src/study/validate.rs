@@ -101,6 +101,33 @@ pub fn from_raw(raw: &RawStudy) -> Result<Study> {
             "needs a `tolerance` section in the study: the k-chart its samples are drawn in",
         )?;
     }
+    let stress = |k: &ObjectiveKind| {
+        matches!(
+            k,
+            ObjectiveKind::RootStressMax | ObjectiveKind::ContactStressMax
+        )
+    };
+    let fe_stress = raw.ste.compliance == crate::fe::ComplianceModel::FiniteElement;
+    if let Some(o) = objectives.values().find(|o| stress(&o.kind)) {
+        check(
+            fe_stress,
+            format!("objectives.{}.kind", o.name),
+            "the stresses come from the FE model's root-stress tables: needs \
+             `ste.compliance: finite_element`",
+        )?;
+    }
+    for case in &cases {
+        if let CaseProfile::Optimize { constraints, .. } = &case.profile {
+            if let Some(i) = constraints.iter().position(|c| stress(&c.measure)) {
+                check(
+                    fe_stress,
+                    format!("cases.{}.optimize.constraints[{i}].measure", case.name),
+                    "the stresses come from the FE model's root-stress tables: needs \
+                     `ste.compliance: finite_element`",
+                )?;
+            }
+        }
+    }
     if let Some(case) = cases.iter().find(|c| c.monte_carlo) {
         check(
             tolerance.is_some(),
@@ -1021,12 +1048,14 @@ fn objectives(
             }
             let dynamic = matches!(
                 o.kind,
-                RawObjectiveKind::DteRmsMean | RawObjectiveKind::DteRmsWorstStable
+                RawObjectiveKind::DteRmsMean
+                    | RawObjectiveKind::DteRmsWorstStable
+                    | RawObjectiveKind::DynamicFactorMean
             );
             check(
                 o.sweep.is_none() || dynamic,
                 f("sweep"),
-                "only `dte_rms_mean` and `dte_rms_worst_stable` take a sweep",
+                "only `dte_rms_mean`, `dte_rms_worst_stable` and `dynamic_factor_mean` take a sweep",
             )?;
             check(
                 o.frf.is_none() || o.kind == RawObjectiveKind::DteRmsWorstStable,
@@ -1057,6 +1086,16 @@ fn objectives(
                          sample and design)"
                             .to_string(),
                     )?;
+                    check(
+                        !matches!(
+                            o.kind,
+                            RawObjectiveKind::RootStressMax
+                                | RawObjectiveKind::ContactStressMax
+                                | RawObjectiveKind::DynamicFactorMean
+                        ),
+                        f("quantile"),
+                        format!("is not offered for {}", o.kind.key()),
+                    )?;
                     ranges::count(&f("quantile.samples"), q.samples, 2, ranges::MAX_SAMPLES)?;
                     Ok(Quantile {
                         q: q.q,
@@ -1072,6 +1111,9 @@ fn objectives(
                     RawObjectiveKind::DteRmsWorstStable => {
                         "speed-averaged largest DTE RMS of the stable responses"
                     }
+                    RawObjectiveKind::RootStressMax => "largest root stress of both gears",
+                    RawObjectiveKind::ContactStressMax => "largest contact stress",
+                    RawObjectiveKind::DynamicFactorMean => "speed-averaged dynamic factor K_v",
                 };
                 match &quantile {
                     Some(q) => format!("{} of the {measure}", q.label()),
@@ -1297,6 +1339,14 @@ fn cases(
                     compare: o.compare.clone(),
                     tip_only: o.tip_only,
                     lead: o.lead,
+                    constraints: o
+                        .constraints
+                        .iter()
+                        .enumerate()
+                        .map(|(i, c)| {
+                            constraint(c, name, raw, &f(&format!("optimize.constraints[{i}]")))
+                        })
+                        .collect::<Result<_>>()?,
                 }
             }
         };
@@ -1426,20 +1476,96 @@ fn paper(raw: &RawPaper, pair: &Pair, cases: &[Case]) -> Result<Paper> {
     })
 }
 
-/// Orders cases so that a case runs after the one it takes modifications from; otherwise by name.
+/// A constraint of case `case`'s optimization, at `field`: one limit key, in the measure's unit,
+/// a limit case that is another case of the study.
+fn constraint(c: &RawConstraint, case: &str, raw: &RawStudy, field: &str) -> Result<Constraint> {
+    let unit_key = match c.measure.unit() {
+        "MPa" => "at_most_mpa",
+        "µm" => "at_most_um",
+        _ => "at_most",
+    };
+    let given: Vec<&str> = [
+        ("at_most", c.at_most.is_some()),
+        ("at_most_mpa", c.at_most_mpa.is_some()),
+        ("at_most_um", c.at_most_um.is_some()),
+    ]
+    .iter()
+    .filter(|(_, g)| *g)
+    .map(|(k, _)| *k)
+    .collect();
+    check(
+        given.len() == 1,
+        field.to_string(),
+        format!("give exactly one of `at_most: case NAME` or `{unit_key}`, got {given:?}"),
+    )?;
+    let number = |key: &str, v: f64| -> Result<Limit> {
+        check(
+            key == unit_key,
+            format!("{field}.{key}"),
+            format!(
+                "{} is measured {}; write the limit as `{unit_key}`",
+                c.measure.key(),
+                match c.measure.unit() {
+                    "" => "without a unit".to_string(),
+                    u => format!("in {u}"),
+                }
+            ),
+        )?;
+        check(
+            v.is_finite() && v > 0.0,
+            format!("{field}.{key}"),
+            format!("must be a positive number, got {v}"),
+        )?;
+        Ok(Limit::Value(v))
+    };
+    let limit = match (&c.at_most, c.at_most_mpa, c.at_most_um) {
+        (Some(RawLimit::Case(text)), _, _) => {
+            let other = text.strip_prefix("case ").map(str::trim).unwrap_or("");
+            check(
+                raw.cases.contains_key(other) && other != case,
+                format!("{field}.at_most"),
+                format!("`{text}`: write `case NAME` with NAME another case of this study"),
+            )?;
+            Limit::Case(other.to_string())
+        }
+        (Some(RawLimit::Value(v)), _, _) => number("at_most", *v)?,
+        (None, Some(v), _) => number("at_most_mpa", v)?,
+        (None, None, Some(v)) => number("at_most_um", v)?,
+        (None, None, None) => unreachable!("exactly one limit was checked"),
+    };
+    Ok(Constraint {
+        measure: c.measure,
+        limit,
+    })
+}
+
+/// Orders cases so that a case runs after the one it takes modifications from and after the
+/// cases its constraints are bounded by; otherwise by name.
 fn execution_order(mut pending: Vec<Case>) -> Result<Vec<Case>> {
     let mut done: Vec<Case> = Vec::with_capacity(pending.len());
     while !pending.is_empty() {
+        let ran = |other: &String| done.iter().any(|d| &d.name == other);
         let ready = pending.iter().position(|c| match &c.profile {
-            CaseProfile::FromCase(other) => done.iter().any(|d| &d.name == other),
+            CaseProfile::FromCase(other) => ran(other),
+            CaseProfile::Optimize { constraints, .. } => {
+                constraints.iter().all(|k| match &k.limit {
+                    Limit::Case(other) => ran(other),
+                    Limit::Value(_) => true,
+                })
+            }
             _ => true,
         });
         match ready {
             Some(i) => done.push(pending.remove(i)),
             None => {
+                let field = match pending[0].profile {
+                    CaseProfile::FromCase(_) => "modifications.from_case",
+                    _ => "optimize.constraints",
+                };
                 return Err(StudyError::invalid(
-                    format!("cases.{}.modifications.from_case", pending[0].name),
-                    "the cases take their modifications from each other in a cycle",
+                    format!("cases.{}.{field}", pending[0].name),
+                    "the cases take their modifications or constraint limits from each other \
+                     in a cycle",
                 ));
             }
         }
