@@ -310,7 +310,11 @@ fn repeated_points_are_not_re_evaluated() {
     let f = Counting(AtomicUsize::new(0));
     let mut e = Evaluator::new(&f);
     let (a, b, c) = (vec![0.5; 8], vec![1.0; 8], vec![2.0; 8]);
-    let values = e.evaluate(&[a.clone(), b.clone(), a.clone()]);
+    let values: Vec<f64> = e
+        .evaluate(&[a.clone(), b.clone(), a.clone()])
+        .iter()
+        .map(|s| s.objective)
+        .collect();
     assert_eq!(values, vec![2.0, 8.0, 2.0]);
     assert_eq!(
         f.0.load(Ordering::Relaxed),
@@ -729,4 +733,82 @@ fn benchmark_targets_ecdfs_and_tests_follow_from_the_runs() {
     );
     assert_eq!(t.test.u, 36.0);
     assert!((t.test.p - 2.0 / 924.0).abs() < 1e-15);
+}
+
+/// The sphere Σ x_i² on [−1, 1]⁴ under `x_0 + x_1 ≥ sum` (as `g = sum − x_0 − x_1 ≤ 0`). For
+/// `sum = 1` the optimum is x_0 = x_1 = 1/2 with f = 1/2 on the constraint; for `sum > 2` no
+/// point is feasible and the least violation, `sum − 2`, is at x_0 = x_1 = 1.
+fn constrained_sphere(sum: f64) -> impl Objective {
+    ConstrainedObjective {
+        dim: 4,
+        f: move |x: &[f64]| {
+            let f = x.iter().map(|v| v * v).sum::<f64>();
+            Ok((f, vec![sum - x[0] - x[1]]))
+        },
+    }
+}
+
+#[test]
+fn every_method_finds_the_constrained_optimum_on_its_active_constraint() {
+    let bounds = Bounds::uniform(4, -1.0, 1.0).unwrap();
+    let f = constrained_sphere(1.0);
+    // Without the constraint each method reaches f < 1e-3 (see the sphere tests above).
+    for (method, tolerance) in [(ga(60), 0.05), (cmaes(3000), 1e-3), (de(3000), 1e-3)] {
+        let r = minimize(&f, &bounds, &method, 7, 0).unwrap();
+        let name = method.name().label();
+        assert_eq!(r.best_constraints.len(), 1, "{name}");
+        let g = r.best_constraints[0];
+        assert!(g <= 0.0, "{name}: the best point is infeasible, g = {g}");
+        assert!(g > -0.05, "{name}: the constraint is not active, g = {g}");
+        assert!(
+            (r.best_objective - 0.5).abs() < tolerance,
+            "{name}: f = {} against 0.5",
+            r.best_objective
+        );
+        let last = r.history.last().unwrap();
+        assert_eq!(last.best, Some(r.best_objective), "{name}");
+        assert_eq!(last.best_violation, None, "{name}");
+    }
+}
+
+#[test]
+fn constrained_results_are_bit_identical_for_1_and_2_threads() {
+    let bounds = Bounds::uniform(4, -1.0, 1.0).unwrap();
+    for sum in [1.0, 3.0] {
+        let f = constrained_sphere(sum);
+        for method in [ga(10), cmaes(500), de(500)] {
+            let run = || minimize(&f, &bounds, &method, 11, 2).unwrap();
+            let (one, two) = (in_pool(1, run), in_pool(2, run));
+            assert_eq!(
+                serde_json::to_string(&one).unwrap(),
+                serde_json::to_string(&two).unwrap()
+            );
+        }
+    }
+}
+
+#[test]
+fn an_infeasible_first_generation_names_its_least_violating_point_and_the_run_goes_on() {
+    let bounds = Bounds::uniform(4, -1.0, 1.0).unwrap();
+    let f = constrained_sphere(3.0);
+    for method in [ga(30), cmaes(1000), de(1000)] {
+        let name = method.name().label();
+        let r = minimize(&f, &bounds, &method, 5, 0).unwrap();
+        let first = r
+            .first_generation_infeasible
+            .as_ref()
+            .unwrap_or_else(|| panic!("{name}: no warning"));
+        let v = 3.0 - first.parameters[0] - first.parameters[1];
+        assert!(first.violation.is_finite() && first.violation > 1.0, "{name}");
+        assert!((first.violation - v).abs() < 1e-12, "{name}");
+        assert!(first.objective.is_finite(), "{name}");
+        // The least violation is 1, at x_0 = x_1 = 1: the run moves towards it.
+        let g = r.best_constraints[0];
+        assert!(g.is_finite() && g >= 1.0 && g < first.violation, "{name}: g = {g}");
+        assert!(r.best_objective.is_finite(), "{name}");
+        assert!(r.history.iter().all(|h| h.best_violation.is_some()), "{name}");
+    }
+    // Feasible from the start: no warning.
+    let r = minimize(&constrained_sphere(-3.0), &bounds, &ga(2), 5, 0).unwrap();
+    assert_eq!(r.first_generation_infeasible, None);
 }
