@@ -1205,3 +1205,48 @@ fn a_monte_carlo_on_a_misaligned_load_is_rejected() {
         &["cases.F.monte_carlo", "plane contact model", "`nominal`"],
     );
 }
+
+/// The paper's case D_stress constraint, to be broken below.
+const D_STRESS_CONSTRAINT: &str = "{measure: root_stress_max, at_most: case A}";
+
+#[test]
+fn a_constraint_on_an_unknown_measure_is_named() {
+    let text = paper_with(
+        D_STRESS_CONSTRAINT,
+        "{measure: root_stres_max, at_most: case A}",
+    );
+    rejects(
+        "constraint_measure",
+        &text,
+        &[
+            "cases.D_stress.optimize.constraints",
+            "measure",
+            "unknown variant `root_stres_max`",
+        ],
+    );
+}
+
+#[test]
+fn a_constraint_limit_in_the_wrong_unit_or_from_no_case_is_named() {
+    let text = paper_with(
+        D_STRESS_CONSTRAINT,
+        "{measure: root_stress_max, at_most_um: 500}",
+    );
+    rejects(
+        "constraint_unit",
+        &text,
+        &[
+            "cases.D_stress.optimize.constraints[0].at_most_um",
+            "at_most_mpa",
+        ],
+    );
+    let text = paper_with(
+        D_STRESS_CONSTRAINT,
+        "{measure: root_stress_max, at_most: case Z}",
+    );
+    rejects(
+        "constraint_case",
+        &text,
+        &["cases.D_stress.optimize.constraints[0].at_most", "case NAME"],
+    );
+}

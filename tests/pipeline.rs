@@ -297,3 +297,53 @@ fn the_benchmark_repeats_each_cases_own_optimization_from_the_studys_seed() {
         );
     }
 }
+
+/// Issue 23's constrained case: D_stress holds the root stress of both gears at or below case
+/// A's at every load, checked on the stress along the path of its own analysis (not on the
+/// optimizer's record); its objective beside D's and A's.
+#[test]
+fn the_constrained_case_holds_the_root_stress_of_case_a_at_every_load() {
+    let (dir, _) = quick_runs();
+    let r = results(dir);
+    let case = |name: &str| &r["cases"][name];
+    let peaks = |name: &str| -> Vec<(String, [f64; 2])> {
+        case(name)["loads"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|l| {
+                let p = &l["stress"]["root_stress_max_mpa"];
+                (
+                    l["name"].as_str().unwrap().to_string(),
+                    [p[0].as_f64().unwrap(), p[1].as_f64().unwrap()],
+                )
+            })
+            .collect()
+    };
+    let (a, constrained) = (peaks("A"), peaks("D_stress"));
+    assert_eq!(constrained.len(), 3);
+    for (load, s) in &constrained {
+        let (_, limit) = a.iter().find(|(l, _)| l == load).unwrap();
+        for gear in 0..2 {
+            assert!(
+                s[gear] <= limit[gear],
+                "{load}, gear {gear}: {} MPa above A's {} MPa",
+                s[gear],
+                limit[gear]
+            );
+        }
+    }
+    let optimization = &case("D_stress")["optimization"];
+    let bounds = optimization["constraints"].as_array().unwrap();
+    assert_eq!(bounds.len(), 6, "three loads, two gears");
+    assert!(bounds.iter().all(|b| b["satisfied"] == true));
+    let objective = |name: &str| case(name)["objectives"]["ste_h7_loads"].as_f64().unwrap();
+    let (d, d_stress, unmodified) = (objective("D"), objective("D_stress"), objective("A"));
+    eprintln!(
+        "ste_h7_loads: D_stress {d_stress:.4} µm against D's {d:.4} µm and A's {unmodified:.4} µm"
+    );
+    // The unconstrained optimum is at least as good; the unmodified design is feasible, so the
+    // constrained one is no worse than it.
+    assert!(d <= d_stress, "D {d} against D_stress {d_stress}");
+    assert!(d_stress <= unmodified, "D_stress {d_stress} against A {unmodified}");
+}
