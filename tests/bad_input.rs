@@ -1247,6 +1247,9 @@ fn a_constraint_limit_in_the_wrong_unit_or_from_no_case_is_named() {
     rejects(
         "constraint_case",
         &text,
-        &["cases.D_stress.optimize.constraints[0].at_most", "case NAME"],
+        &[
+            "cases.D_stress.optimize.constraints[0].at_most",
+            "case NAME",
+        ],
     );
 }

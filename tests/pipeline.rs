@@ -345,5 +345,8 @@ fn the_constrained_case_holds_the_root_stress_of_case_a_at_every_load() {
     // The unconstrained optimum is at least as good; the unmodified design is feasible, so the
     // constrained one is no worse than it.
     assert!(d <= d_stress, "D {d} against D_stress {d_stress}");
-    assert!(d_stress <= unmodified, "D_stress {d_stress} against A {unmodified}");
+    assert!(
+        d_stress <= unmodified,
+        "D_stress {d_stress} against A {unmodified}"
+    );
 }

@@ -64,7 +64,13 @@ impl Score {
 /// `Σ_j max(0, g_j)`; a NaN constraint value counts as an infinite violation.
 pub fn total_violation(g: &[f64]) -> f64 {
     g.iter()
-        .map(|&g| if g.is_nan() { f64::INFINITY } else { g.max(0.0) })
+        .map(|&g| {
+            if g.is_nan() {
+                f64::INFINITY
+            } else {
+                g.max(0.0)
+            }
+        })
         .sum()
 }
 
@@ -106,7 +112,10 @@ mod tests {
         assert_eq!(s(1.0, 0.2).cmp_deb(&s(10.0, 0.1)), Ordering::Greater);
         assert_eq!(s(1.0, 0.0).cmp_deb(&s(2.0, 0.0)), Ordering::Less);
         assert_eq!(s(5.0, 1.0).cmp_deb(&Score::FAILED), Ordering::Less);
-        assert_eq!(s(f64::INFINITY, 0.0).cmp_deb(&Score::FAILED), Ordering::Less);
+        assert_eq!(
+            s(f64::INFINITY, 0.0).cmp_deb(&Score::FAILED),
+            Ordering::Less
+        );
     }
 
     #[test]

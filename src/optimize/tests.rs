@@ -799,14 +799,23 @@ fn an_infeasible_first_generation_names_its_least_violating_point_and_the_run_go
             .as_ref()
             .unwrap_or_else(|| panic!("{name}: no warning"));
         let v = 3.0 - first.parameters[0] - first.parameters[1];
-        assert!(first.violation.is_finite() && first.violation > 1.0, "{name}");
+        assert!(
+            first.violation.is_finite() && first.violation > 1.0,
+            "{name}"
+        );
         assert!((first.violation - v).abs() < 1e-12, "{name}");
         assert!(first.objective.is_finite(), "{name}");
         // The least violation is 1, at x_0 = x_1 = 1: the run moves towards it.
         let g = r.best_constraints[0];
-        assert!(g.is_finite() && g >= 1.0 && g < first.violation, "{name}: g = {g}");
+        assert!(
+            g.is_finite() && g >= 1.0 && g < first.violation,
+            "{name}: g = {g}"
+        );
         assert!(r.best_objective.is_finite(), "{name}");
-        assert!(r.history.iter().all(|h| h.best_violation.is_some()), "{name}");
+        assert!(
+            r.history.iter().all(|h| h.best_violation.is_some()),
+            "{name}"
+        );
     }
     // Feasible from the start: no warning.
     let r = minimize(&constrained_sphere(-3.0), &bounds, &ga(2), 5, 0).unwrap();

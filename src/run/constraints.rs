@@ -100,7 +100,11 @@ pub fn values(engine: &Engine, bounds: &[Bound], design: &Design) -> Result<Vec<
             .as_ref()
             .is_some_and(|(m, l, _)| *m == b.measure && *l == b.load);
         if !reuse {
-            last = Some((b.measure, b.load, engine.measure_at(b.measure, design, b.load)?));
+            last = Some((
+                b.measure,
+                b.load,
+                engine.measure_at(b.measure, design, b.load)?,
+            ));
         }
         let (_, _, measured) = last.as_ref().expect("measured above");
         out.push(measured[b.gear.unwrap_or(0)]);

@@ -286,8 +286,7 @@ impl<'a> Engine<'a> {
             kind,
             loads: vec![load],
             misalignments: None,
-            harmonics: crate::study::DEFAULT_OBJECTIVE_HARMONICS
-                .min((study.ste.positions - 1) / 2),
+            harmonics: crate::study::DEFAULT_OBJECTIVE_HARMONICS.min((study.ste.positions - 1) / 2),
             sweep: study.dynamics.sweep,
             frf: study.dynamics.frf,
             quantile: None,
@@ -357,7 +356,10 @@ impl<'a> Engine<'a> {
             | ObjectiveKind::RootStressMax
             | ObjectiveKind::ContactStressMax
             | ObjectiveKind::DynamicFactorMean => {
-                return Err(format!("objective {} is not an STE measure", objective.name));
+                return Err(format!(
+                    "objective {} is not an STE measure",
+                    objective.name
+                ));
             }
         };
         let points = self.points(objective);
