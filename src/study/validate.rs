@@ -117,15 +117,15 @@ pub fn from_raw(raw: &RawStudy) -> Result<Study> {
         )?;
     }
     for case in &cases {
-        if let CaseProfile::Optimize { constraints, .. } = &case.profile {
-            if let Some(i) = constraints.iter().position(|c| stress(&c.measure)) {
-                check(
-                    fe_stress,
-                    format!("cases.{}.optimize.constraints[{i}].measure", case.name),
-                    "the stresses come from the FE model's root-stress tables: needs \
-                     `ste.compliance: finite_element`",
-                )?;
-            }
+        if let CaseProfile::Optimize { constraints, .. } = &case.profile
+            && let Some(i) = constraints.iter().position(|c| stress(&c.measure))
+        {
+            check(
+                fe_stress,
+                format!("cases.{}.optimize.constraints[{i}].measure", case.name),
+                "the stresses come from the FE model's root-stress tables: needs \
+                 `ste.compliance: finite_element`",
+            )?;
         }
     }
     if let Some(case) = cases.iter().find(|c| c.monte_carlo) {
