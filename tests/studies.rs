@@ -33,5 +33,9 @@ fn paper_pem_is_the_paper_study_with_uncoupled_teeth() {
         Some(ComplianceModel::FiniteElement)
     );
     std::mem::swap(&mut pem.ste.fe, pem.ste.reference.as_mut().unwrap());
+    // Without case D_stress, whose constraint is on the FE root stress.
+    assert!(pem.case("D_stress").is_none());
+    let mut paper = paper;
+    paper.cases.retain(|c| c.name != "D_stress");
     assert_eq!(content(&pem), content(&paper));
 }
