@@ -27,8 +27,8 @@ use serde::{Deserialize, Serialize};
 use super::gap::ContactLocation;
 use super::geometry::table_offset;
 use super::lcp::MAX_PAIRS;
-use super::result::SteResult;
-use crate::fe::{RootStressTable, contact_modulus};
+use super::result::{ContactPoint, SteResult};
+use crate::fe::{PeakScratch, RootStressTable, contact_modulus};
 use crate::gear::Pair;
 
 /// Root and contact stress of one load over one mesh cycle (results.json: `stress` of a load).
@@ -68,28 +68,28 @@ pub fn tooth_stress(pair: &Pair, tables: [&RootStressTable; 2], ste: &SteResult)
     let mut root_stress_mpa = Vec::with_capacity(ste.positions);
     let mut contact_stress_mpa = Vec::with_capacity(ste.positions);
     let mut corner_positions = Vec::new();
-    let mut scratch = Vec::new();
+    let mut scratch = PeakScratch::default();
+    let is_loaded = |c: &&ContactPoint| c.normal_force_n > 0.0;
     for (i, contacts) in ste.contact_points.iter().enumerate() {
-        let loaded: Vec<_> = contacts.iter().filter(|c| c.normal_force_n > 0.0).collect();
+        let n_loaded = contacts.iter().filter(is_loaded).count();
         let mut root = [0.0f64; 2];
         for (g, table) in tables.iter().enumerate() {
             // Loaded teeth first: their peak is usually the largest, and a tooth whose bound
             // stays below the largest so far cannot change the maximum, so it is skipped.
-            let own = |c: &&_| loaded.iter().any(|l| std::ptr::eq(*l, *c));
             for response in contacts
                 .iter()
-                .filter(own)
-                .chain(contacts.iter().filter(|c| !own(c)))
+                .filter(is_loaded)
+                .chain(contacts.iter().filter(|c| !is_loaded(c)))
             {
                 let mut loads = [(0, 0.0, 0.0); MAX_PAIRS];
-                for (slot, l) in loads.iter_mut().zip(&loaded) {
+                for (slot, l) in loads.iter_mut().zip(contacts.iter().filter(is_loaded)) {
                     *slot = (
                         table_offset(g, response.pair, l.pair),
                         l.rolls_rad[g],
                         l.normal_force_n,
                     );
                 }
-                let loads = &loads[..loaded.len()];
+                let loads = &loads[..n_loaded.min(MAX_PAIRS)];
                 if table.peak_bound(loads) * 1e-6 < root[g] {
                     continue;
                 }
@@ -98,8 +98,9 @@ pub fn tooth_stress(pair: &Pair, tables: [&RootStressTable; 2], ste: &SteResult)
             }
         }
         root_stress_mpa.push(root);
-        let line = loaded
+        let line = contacts
             .iter()
+            .filter(is_loaded)
             .filter(|c| c.location == ContactLocation::Flank)
             .map(|c| {
                 let rho = [0, 1].map(|g| c.rolls_rad[g] * gears[g].base_radius);
@@ -107,7 +108,11 @@ pub fn tooth_stress(pair: &Pair, tables: [&RootStressTable; 2], ste: &SteResult)
             })
             .fold(None, |m: Option<f64>, p| Some(m.map_or(p, |m| m.max(p))));
         contact_stress_mpa.push(line);
-        if loaded.iter().any(|c| c.location != ContactLocation::Flank) {
+        if contacts
+            .iter()
+            .filter(is_loaded)
+            .any(|c| c.location != ContactLocation::Flank)
+        {
             corner_positions.push(i);
         }
     }

@@ -73,7 +73,7 @@ pub use model::{
     gear_compliance, gear_tables, pair_compliance,
 };
 pub use potential_energy::potential_energy_compliance;
-pub use root_stress::{FilletPeak, RootStressTable, max_principal};
+pub use root_stress::{FilletPeak, PeakScratch, RootStressTable, max_principal};
 pub use sector::{MeshLevel, SectorMesh, sector_mesh};
 
 /// Where the FE stage failed.

@@ -82,6 +82,20 @@ impl PartialEq for ColumnBounds {
 /// Relative margin, far above a few ulps of rounding, by which a point is kept as a candidate.
 const ROUNDING_MARGIN: f64 = 1e-12;
 
+/// Reusable buffers of [`RootStressTable::peak_with`]: the superposed tensor and an upper bound
+/// of σ₁ at every point.
+#[derive(Debug, Default)]
+pub struct PeakScratch {
+    sums: Vec<[f64; 3]>,
+    upper: Vec<f64>,
+}
+
+/// The mean, half difference and shear of an in-plane tensor (σ_xx, σ_yy, σ_xy): σ₁ = mean +
+/// √(half² + shear²).
+fn parts(s: &[f64; 3]) -> (f64, f64, f64) {
+    (0.5 * (s[0] + s[1]), 0.5 * (s[0] - s[1]), s[2])
+}
+
 /// Largest maximum principal stress of a set of point tensors, and where.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FilletPeak {
@@ -93,8 +107,8 @@ pub struct FilletPeak {
 
 /// Maximum principal stress of the in-plane tensor (σ_xx, σ_yy, σ_xy).
 pub fn max_principal(s: [f64; 3]) -> f64 {
-    let mean = 0.5 * (s[0] + s[1]);
-    mean + (0.5 * (s[0] - s[1])).hypot(s[2])
+    let (mean, half, shear) = parts(&s);
+    mean + half.hypot(shear)
 }
 
 impl RootStressTable {
@@ -108,7 +122,7 @@ impl RootStressTable {
     /// table of the tooth `offset` away, linearly between load samples and clamped to the sampled
     /// range (offsets not held contribute nothing).
     pub fn peak(&self, loads: &[(i32, f64, f64)]) -> FilletPeak {
-        self.peak_with(loads, &mut Vec::new())
+        self.peak_with(loads, &mut PeakScratch::default())
     }
 
     /// [`Self::peak`] with a caller's scratch buffer: the contact analysis calls it per position,
@@ -116,10 +130,11 @@ impl RootStressTable {
     /// table columns that bracket the roll are added over all points at once (contiguous, so the
     /// loop vectorizes); each point sums its loads in the given order, as a point-by-point loop
     /// would, so the result is the same to the last bit.
-    pub fn peak_with(&self, loads: &[(i32, f64, f64)], scratch: &mut Vec<[f64; 3]>) -> FilletPeak {
+    pub fn peak_with(&self, loads: &[(i32, f64, f64)], scratch: &mut PeakScratch) -> FilletPeak {
         let (n, p) = (self.n(), self.points.len());
-        scratch.clear();
-        scratch.resize(p, [0.0; 3]);
+        let PeakScratch { sums, upper } = scratch;
+        sums.clear();
+        sums.resize(p, [0.0; 3]);
         for &(offset, roll, force) in loads {
             let Some(o) = self.offsets.iter().position(|&x| x == offset) else {
                 continue;
@@ -128,33 +143,29 @@ impl RootStressTable {
             let k1 = (k + 1).min(n - 1);
             let a = self.values[(o * n + k) * p..][..p].as_flattened();
             let b = self.values[(o * n + k1) * p..][..p].as_flattened();
-            for ((s, a), b) in scratch.as_flattened_mut().iter_mut().zip(a).zip(b) {
+            for ((s, a), b) in sums.as_flattened_mut().iter_mut().zip(a).zip(b) {
                 *s += force * ((1.0 - t) * a + t * b);
             }
         }
         // Exact σ₁ (a hypot) only where it can reach the peak. σ₁ by a plain square root is
-        // within a few ulps of it, so its largest value less a margin far above that rounding is
-        // a floor under the peak; a point can reach the floor only if r ≥ floor − mean, tested
-        // squared with the same margin.
-        let parts = |s: &[f64; 3]| (0.5 * (s[0] + s[1]), 0.5 * (s[0] - s[1]), s[2]);
-        let margin = |mean: f64, half: f64, shear: f64| {
-            ROUNDING_MARGIN * (mean.abs() + half.abs() + shear.abs())
-        };
-        let floor = scratch
-            .iter()
-            .map(|s| {
-                let (mean, half, shear) = parts(s);
-                mean + (half * half + shear * shear).sqrt() - margin(mean, half, shear)
-            })
-            .fold(f64::NEG_INFINITY, f64::max);
+        // within a few ulps of it, so that value plus a margin far above the rounding bounds the
+        // exact σ₁ from above, and less the margin from below: the largest lower bound is a floor
+        // under the peak, and only points whose upper bound reaches the floor can hold it.
+        upper.clear();
+        let mut floor = f64::NEG_INFINITY;
+        for s in sums.iter() {
+            let (mean, half, shear) = parts(s);
+            let sigma = mean + (half * half + shear * shear).sqrt();
+            let margin = ROUNDING_MARGIN * (mean.abs() + half.abs() + shear.abs());
+            floor = floor.max(sigma - margin);
+            upper.push(sigma + margin);
+        }
         let mut best = FilletPeak {
             stress_pa: f64::NEG_INFINITY,
             point: 0,
         };
-        for (i, s) in scratch.iter().enumerate() {
-            let (mean, half, shear) = parts(s);
-            let reach = floor - mean - margin(mean, half, shear);
-            if reach > 0.0 && half * half + shear * shear < reach * reach {
+        for (i, (s, &bound)) in sums.iter().zip(upper.iter()).enumerate() {
+            if bound < floor {
                 continue;
             }
             let sigma = max_principal(*s);
@@ -450,7 +461,7 @@ mod tests {
     #[test]
     fn the_pruned_peak_is_the_point_by_point_peak_to_the_bit_and_within_its_bound() {
         let mut rng = ChaCha8Rng::seed_from_u64(23);
-        let mut scratch = Vec::new();
+        let mut scratch = PeakScratch::default();
         for _ in 0..200 {
             let table = random_table(&mut rng);
             let count = rng.random_range(0..=3);
