@@ -5,6 +5,7 @@
 //! are those of `dynamics::mesh_force`, `gear::iso_dynamic_factor` and `contact::stress`.
 
 use crate::dynamics::Sweep;
+use crate::dynamics::continuation::{EndKind, Frf};
 use crate::report::{Axis, Dash, Figure, LegendPosition, PALETTE, Section, Series, Table};
 use crate::results::{DynamicFactors, LoadResult};
 
@@ -38,9 +39,16 @@ pub(super) fn section(doc: &Doc) -> Option<Section> {
         .into_iter()
         .filter_map(|n| Some((n, doc.load(n, &nominal.name)?)))
         .collect();
-    let with_kv: Vec<(&str, &DynamicFactors, &Sweep)> = cases
+    let with_kv: Vec<KvCase> = cases
         .iter()
-        .filter_map(|(n, l)| Some((*n, l.dynamic_factor.as_ref()?, l.sweep.as_ref()?)))
+        .filter_map(|(n, l)| {
+            Some(KvCase {
+                name: n,
+                factors: l.dynamic_factor.as_ref()?,
+                sweep: l.sweep.as_ref()?,
+                frf: l.frf.as_ref(),
+            })
+        })
         .collect();
     let mut s = Section::new("What the relief does to the teeth");
     if !with_kv.is_empty() {
@@ -51,13 +59,27 @@ pub(super) fn section(doc: &Doc) -> Option<Section> {
     (!s.is_empty()).then_some(s)
 }
 
+/// A compared case at the nominal load: its dynamic factors, perturbed-start sweep and
+/// frequency response.
+struct KvCase<'a> {
+    name: &'a str,
+    factors: &'a DynamicFactors,
+    sweep: &'a Sweep,
+    frf: Option<&'a Frf>,
+}
+
+/// Where the worst stable K_v at `rpm` (of value `kv`) lies on a branch that leaves the model's
+/// range (its amplitude passed `max_amplitude`): the branch's period and the speed where it left.
+/// Past that speed the branch is not computed, so the value is the largest the model resolves,
+/// not a bound.
+fn at_range_edge(frf: &Frf, rpm: f64, kv: f64) -> Option<(u32, f64)> {
+    let (v, branch) = frf.worst_stable_dynamic_factor_branch(rpm)?;
+    let end = branch.ends.iter().find(|e| e.kind == EndKind::Amplitude)?;
+    ((v - kv).abs() <= 1e-9 * kv.abs()).then_some((branch.period, end.rpm))
+}
+
 /// K_v over speed: the sweeps, the worst stable orbit and ISO 6336-1 method B.
-fn dynamic_factor_part(
-    doc: &Doc,
-    s: Section,
-    load: &str,
-    cases: &[(&str, &DynamicFactors, &Sweep)],
-) -> Section {
+fn dynamic_factor_part(doc: &Doc, s: Section, load: &str, cases: &[KvCase]) -> Section {
     let id = doc.id(&["dynamic-factor", load]);
     let mut f = Figure::new(
         id.clone(),
@@ -67,7 +89,8 @@ fn dynamic_factor_part(
     )
     .legend(LegendPosition::Auto);
     let mut said = Vec::new();
-    for (name, d, sw) in cases {
+    for c in cases {
+        let (name, d, sw) = (c.name, c.factors, c.sweep);
         let st = doc.style(name);
         f = f.with_series(styled_line(
             format!("{name}: sweep"),
@@ -109,26 +132,43 @@ fn dynamic_factor_part(
             .iter()
             .copied()
             .fold(f64::NEG_INFINITY, f64::max);
-        said.push(format!(
-            "{name}'s sweep peaks at K_v = {} at {} rpm{}, where ISO 6336-1 method B gives at most {} (C_a = {} µm of relief at the path ends, B_k = {}); the model's own resonance (Ω = 1) is at {} rpm",
+        let mut sentence = format!(
+            "{name}'s sweeps (perturbed start, up and down) peak at K_v = {} at {} rpm, where \
+             ISO 6336-1 method B gives at most {} (C_a = {} µm of relief at the path ends, \
+             B_k = {}); the model's own resonance (Ω = 1) is at {} rpm.",
             sig(kv, 3),
             sig(rpm, 3),
-            worst.map_or(String::new(), |(r, k)| format!(
-                " and its worst stable orbit at {} at {} rpm",
-                sig(k, 3),
-                sig(r, 3)
-            )),
             sig(iso_main, 3),
             sig(iso.relief_um, 3),
             sig(iso.b_k, 2),
             sig(super::doc::resonance_rpm(sw), 3),
-        ));
+        );
+        if let Some((r, k)) = worst {
+            sentence += &format!(
+                " Its worst stable orbit reaches {} at {} rpm",
+                sig(k, 3),
+                sig(r, 3)
+            );
+            if let Some((frf, (period, end))) =
+                c.frf.and_then(|frf| Some((frf, at_range_edge(frf, r, k)?)))
+            {
+                sentence += &format!(
+                    ", on the period-{period} branch that leaves the model's range (orbit \
+                     amplitude above {} b) at {} rpm: the largest stable K_v the model resolves \
+                     there, not a bound",
+                    sig(frf.settings.max_amplitude, 2),
+                    sig(end, 3)
+                );
+            }
+            sentence.push('.');
+        }
+        said.push(sentence);
     }
-    let iso_rpm = cases[0].1.iso_6336.resonance_rpm;
+    let iso_rpm = cases[0].factors.iso_6336.resonance_rpm;
     f = f.caption(format!(
         "The dynamic factor K_v, the largest dynamic mesh force F_dyn = k(t)·f(x − e) + c·ẋ over \
-         the steady response divided by the static force, at {}. Solid: the perturbed-start \
-         sweep (the largest over its responses); dashed: the largest over the stable periodic \
+         the steady response divided by the static force, at {}. Solid: the sweeps (the largest \
+         over the perturbed-start, up and down responses); dashed: the largest over the stable periodic \
          orbits of the frequency response and the sweeps' attractors; dotted: ISO 6336-1:2019 \
          method B for the same pair, torque and relief (error-free gears: B_p = B_f = 0), with \
          its main resonance at n_E1 = {} rpm. Look at the peaks against the dotted lines.",
@@ -137,11 +177,11 @@ fn dynamic_factor_part(
     ));
     s.text(format!(
         "The mesh force of the dynamic model (eq. 1) divided by the static force gives the \
-         dynamic factor of the rating standards ([[fig:{id}]]). At {}: {}. ISO's figure is a \
+         dynamic factor of the rating standards ([[fig:{id}]]). At {}: {} ISO's figure is a \
          comparison, not a target: it is an empirical envelope for gears in contact, while the \
          model's K_v includes contact loss and back-flank impacts.",
         doc.load_label(load),
-        said.join("; ")
+        said.join(" ")
     ))
     .figure(f)
 }
@@ -223,14 +263,12 @@ fn spectrum_figure(doc: &Doc, name: &str, load: &str, sw: &Sweep, first: Option<
     })
 }
 
-fn spectrum_part(
-    doc: &Doc,
-    mut s: Section,
-    load: &str,
-    cases: &[(&str, &DynamicFactors, &Sweep)],
-) -> Section {
+fn spectrum_part(doc: &Doc, mut s: Section, load: &str, cases: &[KvCase]) -> Section {
     let mut first: Option<String> = None;
-    for (name, _, sw) in cases {
+    for &KvCase {
+        name, sweep: sw, ..
+    } in cases
+    {
         let f = spectrum_figure(doc, name, load, sw, first.as_deref());
         if first.is_none() {
             first = Some(f.id.clone());
@@ -382,4 +420,86 @@ fn stress_text(drawn: &[(&str, &crate::contact::ToothStress)], id: &str, load: &
          flank ([[fig:{id}]]). At {load} the peak root stress is: {}.",
         parts.join("; ")
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::at_range_edge;
+    use crate::dynamics::continuation::{
+        BranchEnd, EndKind, Frf, FrfBranch, FrfPoint, FrfSettings, SeedCounts, Source, Stability,
+        Start,
+    };
+
+    fn point(rpm: f64, kv: f64) -> FrfPoint {
+        FrfPoint {
+            rpm,
+            mesh_frequency_ratio: rpm / 1e4,
+            rms: kv,
+            max: kv,
+            min: -kv,
+            mean: 0.0,
+            stability: Stability::Stable,
+            multipliers: [[0.5, 0.0], [0.1, 0.0]],
+            poincare: [0.0, 0.0],
+            bifurcation: None,
+            dynamic_factor: Some(kv),
+        }
+    }
+
+    fn branch(period: u32, last_end: EndKind, points: Vec<FrfPoint>) -> FrfBranch {
+        let end = |kind, rpm| BranchEnd {
+            kind,
+            rpm,
+            other: None,
+        };
+        FrfBranch {
+            period,
+            start: Start {
+                source: Source::Linear,
+                rpm: points[0].rpm,
+                parent: None,
+            },
+            ends: [
+                end(EndKind::Range, points[0].rpm),
+                end(last_end, points[points.len() - 1].rpm),
+            ],
+            points,
+        }
+    }
+
+    /// The worst stable K_v is put on the branch that gives it, and only a branch that left the
+    /// model's range (an `amplitude` end) is called a range edge.
+    #[test]
+    fn the_worst_stable_k_v_is_a_range_edge_only_on_a_branch_that_left_the_range() {
+        let frf = Frf {
+            settings: FrfSettings::default(),
+            rpm_min: 1000.0,
+            rpm_max: 3000.0,
+            branches: vec![
+                branch(
+                    1,
+                    EndKind::Range,
+                    vec![point(1000.0, 2.0), point(3000.0, 2.0)],
+                ),
+                branch(
+                    2,
+                    EndKind::Amplitude,
+                    vec![point(1500.0, 3.0), point(2500.0, 9.0)],
+                ),
+            ],
+            bifurcations: Vec::new(),
+            liouville_max_rel_error: 0.0,
+            seeds: SeedCounts::default(),
+            failures: Vec::new(),
+            at: Vec::new(),
+        };
+        let (kv, b) = frf.worst_stable_dynamic_factor_branch(2000.0).unwrap();
+        assert_eq!((kv, b.period), (6.0, 2));
+        assert_eq!(frf.worst_stable_dynamic_factor(&[2000.0]), vec![Some(6.0)]);
+        assert_eq!(at_range_edge(&frf, 2000.0, 6.0), Some((2, 2500.0)));
+        // Below the doubled branch the period-1 orbit is the worst: no edge.
+        assert_eq!(at_range_edge(&frf, 1200.0, 2.0), None);
+        // A value that came from the sweeps' attractors, not from the branch: no edge.
+        assert_eq!(at_range_edge(&frf, 2000.0, 7.0), None);
+    }
 }

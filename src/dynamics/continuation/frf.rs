@@ -876,30 +876,47 @@ impl Frf {
         value: impl Fn(&FrfPoint) -> Option<f64>,
     ) -> Vec<Option<f64>> {
         rpm.iter()
-            .map(|&r| {
-                let mut worst: Option<f64> = None;
-                for b in &self.branches {
-                    for w in b.points.windows(2) {
-                        let (p, q) = (&w[0], &w[1]);
-                        let (lo, hi) = (p.rpm.min(q.rpm), p.rpm.max(q.rpm));
-                        let stable = p.stability.segment(q.stability) == Stability::Stable;
-                        let (Some(vp), Some(vq)) = (value(p), value(q)) else {
-                            continue;
-                        };
-                        if !stable || r < lo || r > hi {
-                            continue;
-                        }
-                        let v = if hi > lo {
-                            vp + (r - p.rpm) / (q.rpm - p.rpm) * (vq - vp)
-                        } else {
-                            vp.max(vq)
-                        };
-                        worst = Some(worst.map_or(v, |w: f64| w.max(v)));
-                    }
-                }
-                worst
-            })
+            .map(|&r| self.worst_stable_at(r, &value).map(|(v, _)| v))
             .collect()
+    }
+
+    /// The branch whose stable orbit has the largest dynamic factor at `rpm`
+    /// ([`Frf::worst_stable_dynamic_factor`] at one speed), with that value.
+    pub fn worst_stable_dynamic_factor_branch(&self, rpm: f64) -> Option<(f64, &FrfBranch)> {
+        self.worst_stable_at(rpm, &|p: &FrfPoint| p.dynamic_factor)
+            .map(|(v, b)| (v, &self.branches[b]))
+    }
+
+    /// The largest `value` over the stable segments that span `r`, interpolated linearly in
+    /// speed, and the index of its branch.
+    fn worst_stable_at(
+        &self,
+        r: f64,
+        value: &impl Fn(&FrfPoint) -> Option<f64>,
+    ) -> Option<(f64, usize)> {
+        let mut worst: Option<(f64, usize)> = None;
+        for (i, b) in self.branches.iter().enumerate() {
+            for w in b.points.windows(2) {
+                let (p, q) = (&w[0], &w[1]);
+                let (lo, hi) = (p.rpm.min(q.rpm), p.rpm.max(q.rpm));
+                let stable = p.stability.segment(q.stability) == Stability::Stable;
+                let (Some(vp), Some(vq)) = (value(p), value(q)) else {
+                    continue;
+                };
+                if !stable || r < lo || r > hi {
+                    continue;
+                }
+                let v = if hi > lo {
+                    vp + (r - p.rpm) / (q.rpm - p.rpm) * (vq - vp)
+                } else {
+                    vp.max(vq)
+                };
+                if worst.is_none_or(|(w, _)| v > w || w.is_nan()) {
+                    worst = Some((v, i));
+                }
+            }
+        }
+        worst
     }
 }
 
