@@ -15,6 +15,8 @@ pub(super) enum Appendix {
     Optimizers,
     /// The tolerance bands of the designs beyond the paper's.
     Tolerances,
+    /// The contact patterns across the face at every load.
+    Face,
 }
 
 impl Appendix {
@@ -24,6 +26,7 @@ impl Appendix {
             Appendix::Responses => "Frequency responses at every load",
             Appendix::Optimizers => "The optimizers in detail",
             Appendix::Tolerances => "Tolerance bands of the robust design",
+            Appendix::Face => "Contact patterns across the face at every load",
         }
     }
 }

@@ -11,7 +11,8 @@
 //! * beyond the paper, marked as such: the STE on a second compliance model
 //!   (`ste_models.rs`), the frequency responses and the other cases at their loads
 //!   (`dynamics.rs`, `frf.rs`), the optimizers over many seeds (`benchmark.rs`), a design
-//!   robust to manufacturing errors (`robust.rs`);
+//!   robust to manufacturing errors (`robust.rs`), the load across the face width with lead
+//!   crowning against misalignment (`face.rs`);
 //! * appendices ([`Appendix`]), which the sections above hand their detail to: the frequency
 //!   responses at every load with their bifurcation tables, the optimizers' convergence and
 //!   benchmark detail, the robust design's tolerance bands; then the study, its settings and
@@ -28,6 +29,7 @@ pub mod benchmark;
 mod claims;
 mod doc;
 mod dynamics;
+mod face;
 mod fourier;
 mod frf;
 mod geometry;
@@ -61,7 +63,7 @@ enum Entry {
 
 /// The report's sections in reading order (the claims, built last so that they can link to
 /// every figure, are placed first).
-const OUTLINE: [Entry; 15] = [
+const OUTLINE: [Entry; 17] = [
     Entry::Written(Part::Main, |d| Some(geometry::section(d))),
     Entry::Written(Part::Main, ste::section),
     Entry::Written(Part::Main, dynamics::section),
@@ -76,9 +78,11 @@ const OUTLINE: [Entry; 15] = [
     Entry::Written(Part::Beyond, dynamics::beyond_section),
     Entry::Written(Part::Beyond, optimization::benchmark_section),
     Entry::Written(Part::Beyond, tolerance::robust_section),
+    Entry::Written(Part::Beyond, face::section),
     Entry::Appendix(Appendix::Responses),
     Entry::Appendix(Appendix::Optimizers),
     Entry::Appendix(Appendix::Tolerances),
+    Entry::Appendix(Appendix::Face),
     Entry::Written(Part::Appendix, |d| {
         Some(claims::timings(d, run::section(d)))
     }),

@@ -42,6 +42,9 @@ pub enum SeriesKind {
     Stems,
     /// Independent straight segments between points 0–1, 2–3, …: e.g. finite-element edges.
     Segments,
+    /// Filled rectangles with opposite corners at points 0–1, 2–3, …: the cells of a colour
+    /// map, one series per colour level, so that the legend is the colour bar.
+    Cells,
 }
 
 impl SeriesKind {
@@ -53,6 +56,7 @@ impl SeriesKind {
             SeriesKind::Bars => "bars",
             SeriesKind::Stems => "stems",
             SeriesKind::Segments => "segments",
+            SeriesKind::Cells => "cells",
         }
     }
 
@@ -173,6 +177,12 @@ impl Series {
         let mut s = Self::new(name, SeriesKind::Segments, points);
         s.width = 1;
         s
+    }
+
+    /// Filled cells, each given by two opposite corners.
+    pub fn cells(name: impl Into<String>, cells: &[[(f64, f64); 2]]) -> Self {
+        let points = cells.iter().flat_map(|c| [c[0], c[1]]).collect();
+        Self::new(name, SeriesKind::Cells, points)
     }
 
     /// Sets the colour.
@@ -691,7 +701,7 @@ impl Figure {
             };
             occurrence = if repeats { occurrence + 1 } else { 0 };
             for (i, &(x, y)) in s.points.iter().enumerate() {
-                let part = if s.kind == SeriesKind::Segments {
+                let part = if matches!(s.kind, SeriesKind::Segments | SeriesKind::Cells) {
                     i / 2
                 } else {
                     occurrence

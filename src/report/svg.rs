@@ -860,7 +860,7 @@ impl<C, DB: DrawingBackend> Drawable<DB> for Glyph<C> {
                 SeriesKind::Bars if dash != Dash::Solid => {
                     backend.draw_rect((x + 4, y - 6), (x + 18, y + 6), &c.stroke_width(2), false)
                 }
-                SeriesKind::Bars => {
+                SeriesKind::Bars | SeriesKind::Cells => {
                     backend.draw_rect((x + 4, y - 6), (x + 18, y + 6), &c.filled(), true)
                 }
             },
@@ -1343,6 +1343,16 @@ fn draw_series(
                 c.stroke_width(2)
             };
             chart.draw_series(rects.map(|r| Rectangle::new(r, style)))?;
+        }
+        SeriesKind::Cells => {
+            let cells = pts.chunks_exact(2).filter_map(|w| {
+                let (l, r) = (w[0].0.min(w[1].0), w[0].0.max(w[1].0));
+                let (lo, hi) = (w[0].1.min(w[1].1), w[0].1.max(w[1].1));
+                let (l, r) = (l.max(clip.x0), r.min(clip.x1));
+                let (lo, hi) = (lo.max(clip.y0), hi.min(clip.y1));
+                (l < r && lo < hi).then_some([(l, lo), (r, hi)])
+            });
+            chart.draw_series(cells.map(|r| Rectangle::new(r, c.filled())))?;
         }
         SeriesKind::Stems => {
             let stems = pts

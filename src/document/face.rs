@@ -1,0 +1,378 @@
+//! Across the face width (beyond the paper): the cases analysed at misalignments
+//! (`cases.*.misalignments_um`) by the slice model ([`crate::contact::FaceEvaluator`]). The
+//! contact pattern (the mesh line load over the pinion angle and the face) of one case and load
+//! in the main text, the others in an appendix; K_Hβ per load and misalignment beside ISO
+//! 6336-1's method C value for a straight face; the lead modification of the optimized cases;
+//! and what a lead crowning buys under tilt and costs aligned, read from the results.
+
+use crate::contact::{FaceResult, iso_face_load_factor};
+use crate::report::{Axis, Figure, LegendPosition, Rgb, Section, Series, Table};
+use crate::results::{CaseRun, LeadTable};
+
+use super::appendix::Appendix;
+use super::doc::{Doc, and_list, nice_ceil, sig};
+use super::fourier::{TABLE_HARMONICS, harmonic_mean};
+
+/// Viridis at 8 evenly spaced points: its lightness rises monotonically, so the levels stay in
+/// order in grayscale too.
+const LEVELS: [Rgb; 8] = [
+    Rgb(68, 1, 84),
+    Rgb(70, 50, 126),
+    Rgb(54, 92, 141),
+    Rgb(39, 127, 142),
+    Rgb(31, 161, 135),
+    Rgb(74, 193, 109),
+    Rgb(160, 218, 57),
+    Rgb(253, 231, 37),
+];
+
+/// The cases with results across the face, in run order.
+fn analysed<'a>(doc: &Doc<'a>) -> Vec<&'a CaseRun> {
+    doc.cases()
+        .filter(|c| c.result.loads.iter().any(|l| !l.misaligned.is_empty()))
+        .collect()
+}
+
+/// The case's face result at `load` and the misalignment `tilt_um` (µm).
+fn at<'a>(case: &'a CaseRun, load: &str, tilt_um: f64) -> Option<&'a FaceResult> {
+    let shift = lead_tilt_um(case);
+    case.result
+        .loads
+        .iter()
+        .find(|l| l.name == load)?
+        .misaligned
+        .iter()
+        .find(|f| (f.tilt_um - shift - tilt_um).abs() < 1e-6)
+}
+
+/// The gears' helix slope deviations (µm), which the tilt of a face result includes.
+fn lead_tilt_um(case: &CaseRun) -> f64 {
+    case.result
+        .lead
+        .as_ref()
+        .map_or(0.0, |t| t.pinion.f_hb_um + t.gear.f_hb_um)
+}
+
+/// The misalignments (µm) the case was analysed at, in the study's order.
+fn misalignments_um(case: &CaseRun) -> Vec<f64> {
+    let shift = lead_tilt_um(case);
+    case.result
+        .loads
+        .first()
+        .map(|l| l.misaligned.iter().map(|f| f.tilt_um - shift).collect())
+        .unwrap_or_default()
+}
+
+/// The section; `None` when no case was analysed across the face.
+pub(super) fn section(doc: &Doc) -> Option<Section> {
+    let cases = analysed(doc);
+    let first = *cases.first()?;
+    let crowned = cases.iter().copied().find(|c| c.result.lead.is_some());
+    let straight = cases.iter().copied().find(|c| c.result.lead.is_none());
+    let shown = crowned.unwrap_or(first);
+    let loads: Vec<&str> = shown
+        .result
+        .loads
+        .iter()
+        .map(|l| l.name.as_str())
+        .collect();
+    let main_load = doc
+        .nominal()
+        .map(|l| l.name.as_str())
+        .filter(|n| loads.contains(n))
+        .or(loads.first().copied())?;
+    let tilts = misalignments_um(shown);
+    let largest = tilts.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let face = &doc.study.ste.face;
+    let mut s = Section::new("Across the face width: lead crowning against misalignment");
+    let coupling = match face.coupling {
+        crate::contact::FaceCoupling::Independent => {
+            "independent of each other, as ISO 6336-1's method C assumes".to_string()
+        }
+        crate::contact::FaceCoupling::Pasternak { length } => format!(
+            "coupled by a Pasternak foundation of coupling length {} mm",
+            sig(length * 1e3, 3)
+        ),
+    };
+    // One colour scale for every pattern, so that the figures compare.
+    let drawn: Vec<(&CaseRun, &str)> = cases
+        .iter()
+        .flat_map(|c| c.result.loads.iter().map(move |l| (*c, l.name.as_str())))
+        .collect();
+    let peak = drawn
+        .iter()
+        .filter_map(|(c, l)| at(c, l, largest))
+        .flat_map(|f| f.line_load_n_per_mm.iter().flatten().copied())
+        .fold(0.0, f64::max);
+    let top = nice_ceil(peak);
+    let main_id = doc.id(&["face", &shown.name, main_load]);
+    s = s.text(format!(
+        "Not in the paper. The cases {} are also analysed across the face: the loaded face is \
+         cut into {} slices, {coupling}; each slice is a plane contact with the FE compliance \
+         per unit width, and one complementarity solve loads every slice of every pair. A \
+         misalignment f_ma tilts the flanks over the face in the plane of action and closes \
+         them at one end. [[fig:{main_id}]] shows where the load goes for {} at {} and \
+         f_ma = {} µm. {}",
+        and_list(&cases.iter().map(|c| c.name.clone()).collect::<Vec<_>>()),
+        face.slices,
+        shown.name,
+        doc.load_label(main_load),
+        sig(largest, 3),
+        findings(doc, (crowned, straight), main_load, &tilts)
+    ));
+    for (case, load) in &drawn {
+        let Some(f) = at(case, load, largest) else {
+            continue;
+        };
+        let id = if case.name == shown.name && *load == main_load {
+            main_id.clone()
+        } else {
+            doc.id(&["face", &case.name, load])
+        };
+        let fig = pattern(doc, (id, case, load), (f, largest), top);
+        s = if case.name == shown.name && *load == main_load {
+            s.figure(fig)
+        } else {
+            s.figure_in(Appendix::Face, fig)
+        };
+    }
+    Some(s.table(k_table(doc, &cases)))
+}
+
+/// The contact pattern of `case` at `load` from its face result `f` at misalignment
+/// `tilt_um`: one cell per position and slice, coloured by the mesh line load in 8 levels
+/// up to `top` (N/mm).
+fn pattern(
+    doc: &Doc,
+    (id, case, load): (String, &CaseRun, &str),
+    (f, tilt_um): (&FaceResult, f64),
+    top: f64,
+) -> Figure {
+    let n = f.face_slices;
+    let width = 2.0 * f.face_position_mm.first().copied().unwrap_or(0.0) * n as f64;
+    let cycle = 360.0 / f64::from(doc.study.pair.gears[0].teeth());
+    let step = cycle / f.ste.positions as f64;
+    let mut levels: Vec<Vec<[(f64, f64); 2]>> = vec![Vec::new(); LEVELS.len()];
+    for (theta, q) in f.ste.pinion_angle_rad.iter().zip(&f.line_load_n_per_mm) {
+        let x = theta.to_degrees();
+        for (s, &load) in q.iter().enumerate() {
+            if load <= 0.0 {
+                continue;
+            }
+            let k = ((load / top * LEVELS.len() as f64) as usize).min(LEVELS.len() - 1);
+            let y = s as f64 * width / n as f64;
+            levels[k].push([(x - 0.5 * step, y), (x + 0.5 * step, y + width / n as f64)]);
+        }
+    }
+    let band = top / LEVELS.len() as f64;
+    let mut fig = Figure::new(
+        id,
+        format!(
+            "Contact pattern of {} at {}, f_ma = {} µm",
+            case.name,
+            doc.load_label(load),
+            sig(tilt_um, 3)
+        ),
+        Axis::new("Pinion rotation θ₁", "deg").range(-0.5 * step, cycle - 0.5 * step),
+        Axis::new("Position across the face", "mm").range(0.0, width),
+    )
+    .caption(format!(
+        "Mesh line load (all pairs in contact, N/mm along the line of action) over one mesh \
+         cycle ({} positions) and across the face ({} slices); the legend is the colour scale, \
+         the same in every contact pattern of this report; blank: no load. Where the colours \
+         crowd at one end the tilt has closed the flanks there; K_Hβ = {} (largest line load \
+         over the mean, at the worst position).",
+        f.ste.positions,
+        n,
+        sig(f.k_h_beta_max, 3)
+    ))
+    .legend(LegendPosition::Right);
+    for (k, cells) in levels.iter().enumerate().rev() {
+        let name = format!(
+            "{}–{} N/mm",
+            sig(k as f64 * band, 3),
+            sig((k + 1) as f64 * band, 3)
+        );
+        fig = fig.with_series(Series::cells(name, cells).color(LEVELS[k]));
+    }
+    fig
+}
+
+/// K_Hβ, the STE's harmonics and peak-to-peak of every analysed case at every load and
+/// misalignment, with ISO 6336-1's method C value for a straight face beside K_Hβ.
+fn k_table(doc: &Doc, cases: &[&CaseRun]) -> Table {
+    let b = doc
+        .study
+        .pair
+        .gears
+        .iter()
+        .map(|g| g.data.face_width)
+        .fold(f64::INFINITY, f64::min);
+    let mut t = Table::new(
+        doc.id(&["face", "k-h-beta"]),
+        "The face load factor K_Hβ and the STE at every load and misalignment",
+        vec![
+            "case".into(),
+            "load".into(),
+            "f_ma (µm)".into(),
+            "K_Hβ".into(),
+            "K_Hβ, ISO 6336-1 method C".into(),
+            format!("STE harmonics 1–{TABLE_HARMONICS}, mean (µm)"),
+            "STE peak-to-peak (µm)".into(),
+        ],
+    )
+    .note(
+        "K_Hβ: the largest line load over the mean (F/b), at the worst position of the mesh \
+         cycle. ISO 6336-1 method C: x = F_βy c_γβ b/(2F_m), K_Hβ = 1 + x for x ≤ 1 and 2√x \
+         beyond, with F_βy the net tilt (no running-in allowance), c_γβ = k₀/b from this \
+         analysis' mean mesh stiffness and F_m the force along the line of action; it holds \
+         for a straight face only, so it is given for the cases without lead modification.",
+    );
+    for case in cases {
+        let straight = case.result.lead.is_none();
+        for l in &case.result.loads {
+            for f in &l.misaligned {
+                let iso = iso_face_load_factor(
+                    f.tilt_um * 1e-6,
+                    f.ste.k0_n_per_m / b,
+                    b,
+                    f.ste.force_n,
+                );
+                t = t.row(vec![
+                    case.name.clone(),
+                    l.name.clone(),
+                    sig(f.tilt_um - lead_tilt_um(case), 3),
+                    format!("{:.3}", f.k_h_beta_max),
+                    if straight {
+                        format!("{iso:.3}")
+                    } else {
+                        "–".into()
+                    },
+                    harmonic_mean(&f.ste, TABLE_HARMONICS)
+                        .map_or("–".into(), |h| format!("{h:.4}")),
+                    format!("{:.3}", f.ste.peak_to_peak_um),
+                ]);
+            }
+        }
+    }
+    t
+}
+
+/// The lead of `case` in words: the gears' crownings, end reliefs and slope deviations.
+fn lead_words(lead: &LeadTable) -> String {
+    let gear = |name: &str, g: &crate::results::GearLeadTable| {
+        let mut parts = Vec::new();
+        if g.crowning_um > 0.0 {
+            parts.push(format!("crowning {} µm", sig(g.crowning_um, 3)));
+        }
+        for (e, end) in g.end_relief.iter().zip(["first", "second"]) {
+            if e.magnitude_um > 0.0 && e.length_mm > 0.0 {
+                parts.push(format!(
+                    "{end}-end relief {} µm over {} mm",
+                    sig(e.magnitude_um, 3),
+                    sig(e.length_mm, 3)
+                ));
+            }
+        }
+        if g.f_hb_um != 0.0 {
+            parts.push(format!("f_Hβ {} µm", sig(g.f_hb_um, 3)));
+        }
+        if parts.is_empty() {
+            format!("{name} none")
+        } else {
+            format!("{name} {}", parts.join(", "))
+        }
+    };
+    format!("{}; {}", gear("pinion", &lead.pinion), gear("gear", &lead.gear))
+}
+
+/// What the crowned case's lead buys under the largest tilt and costs aligned, against the
+/// straight case, at `load`; empty without both.
+fn findings(
+    doc: &Doc,
+    (crowned, straight): (Option<&CaseRun>, Option<&CaseRun>),
+    load: &str,
+    tilts: &[f64],
+) -> String {
+    let (Some(c), Some(d)) = (crowned, straight) else {
+        return String::new();
+    };
+    let Some(lead) = &c.result.lead else {
+        return String::new();
+    };
+    let (Some(&aligned), Some(&tilted)) = (
+        tilts.iter().min_by(|a, b| a.abs().total_cmp(&b.abs())),
+        tilts.iter().max_by(|a, b| a.abs().total_cmp(&b.abs())),
+    ) else {
+        return String::new();
+    };
+    // Mean of the harmonics over the loads at one misalignment.
+    let harmonics = |case: &CaseRun, tilt: f64| {
+        super::doc::mean(
+            case.result
+                .loads
+                .iter()
+                .filter_map(|l| at(case, &l.name, tilt))
+                .filter_map(|f| harmonic_mean(&f.ste, TABLE_HARMONICS)),
+        )
+    };
+    let k = |case: &CaseRun, tilt: f64| at(case, load, tilt).map(|f| f.k_h_beta_max);
+    let (Some(kc0), Some(kd0), Some(kct), Some(kdt)) =
+        (k(c, aligned), k(d, aligned), k(c, tilted), k(d, tilted))
+    else {
+        return String::new();
+    };
+    let (Some(hc0), Some(hd0), Some(hct), Some(hdt)) = (
+        harmonics(c, aligned),
+        harmonics(d, aligned),
+        harmonics(c, tilted),
+        harmonics(d, tilted),
+    ) else {
+        return String::new();
+    };
+    let than = |a: f64, b: f64| if a < b { "below" } else { "above" };
+    let mut text = format!(
+        "{} optimizes the profile and the lead together (lead: {}). At f_ma = {} µm and {} its \
+         K_Hβ is {:.2} against {:.2} for {}, and the mean of STE harmonics 1–{TABLE_HARMONICS} \
+         over the loads is {} µm, {} {}'s {} µm. Aligned (f_ma = {} µm) the crowning costs load \
+         concentration: K_Hβ {:.2} against {:.2}, while the harmonics are {} µm, {} {}'s {} µm.",
+        c.name,
+        lead_words(lead),
+        sig(tilted, 3),
+        doc.load_label(load),
+        kct,
+        kdt,
+        d.name,
+        sig(hct, 3),
+        than(hct, hdt),
+        d.name,
+        sig(hdt, 3),
+        sig(aligned, 3),
+        kc0,
+        kd0,
+        sig(hc0, 3),
+        than(hc0, hd0),
+        d.name,
+        sig(hd0, 3),
+    );
+    // The objective weighs the STE only: say so where the crowning runs to its bound.
+    if let Some(range) = doc
+        .study
+        .relief_box
+        .gears
+        .iter()
+        .zip([lead.pinion.crowning_um, lead.gear.crowning_um])
+        .find_map(|(g, c)| g.lead_crowning.map(|r| (r, c)))
+        .filter(|(r, c)| *c > 0.9 * r.hi * 1e6)
+        .map(|(r, _)| r)
+    {
+        text += &format!(
+            " Its objective is the STE's alone and weighs no load concentration, so the \
+             crowning goes near the top of its box ({}–{} µm); a bound on K_Hβ would hold it \
+             back.",
+            sig(range.lo * 1e6, 3),
+            sig(range.hi * 1e6, 3)
+        );
+    }
+    text
+}
