@@ -17,6 +17,8 @@ pub(super) enum Appendix {
     Tolerances,
     /// The tooth stress and the mesh orders of the force at every load and case.
     Stress,
+    /// The contact patterns across the face at every load.
+    Face,
 }
 
 impl Appendix {
@@ -27,6 +29,7 @@ impl Appendix {
             Appendix::Optimizers => "The optimizers in detail",
             Appendix::Tolerances => "Tolerance bands of the robust design",
             Appendix::Stress => "Tooth stress and mesh orders at every load",
+            Appendix::Face => "Contact patterns across the face at every load",
         }
     }
 }

@@ -42,6 +42,9 @@ pub enum SeriesKind {
     Stems,
     /// Independent straight segments between points 0–1, 2–3, …: e.g. finite-element edges.
     Segments,
+    /// Filled rectangles with opposite corners at points 0–1, 2–3, …: the cells of a colour
+    /// map, one series per colour level, so that the legend is the colour bar.
+    Cells,
 }
 
 impl SeriesKind {
@@ -53,6 +56,7 @@ impl SeriesKind {
             SeriesKind::Bars => "bars",
             SeriesKind::Stems => "stems",
             SeriesKind::Segments => "segments",
+            SeriesKind::Cells => "cells",
         }
     }
 
@@ -173,6 +177,12 @@ impl Series {
         let mut s = Self::new(name, SeriesKind::Segments, points);
         s.width = 1;
         s
+    }
+
+    /// Filled cells, each given by two opposite corners.
+    pub fn cells(name: impl Into<String>, cells: &[[(f64, f64); 2]]) -> Self {
+        let points = cells.iter().flat_map(|c| [c[0], c[1]]).collect();
+        Self::new(name, SeriesKind::Cells, points)
     }
 
     /// Sets the colour.
@@ -475,8 +485,10 @@ pub enum FigureError {
         /// The value.
         value: f64,
     },
-    /// A segments series with an odd number of points.
-    #[error("figure {figure}: segments series {series:?} has an odd number of points ({len})")]
+    /// A series of segments or cells with an odd number of points.
+    #[error(
+        "figure {figure}: series {series:?} of segments or cells has an odd number of points ({len})"
+    )]
     OddSegments {
         /// Figure id.
         figure: String,
@@ -625,7 +637,8 @@ impl Figure {
         };
         let mut count = 0;
         for s in &self.series {
-            if s.kind == SeriesKind::Segments && s.points.len() % 2 == 1 {
+            if matches!(s.kind, SeriesKind::Segments | SeriesKind::Cells) && s.points.len() % 2 == 1
+            {
                 return Err(FigureError::OddSegments {
                     figure: figure(),
                     series: s.name.clone(),
@@ -691,7 +704,7 @@ impl Figure {
             };
             occurrence = if repeats { occurrence + 1 } else { 0 };
             for (i, &(x, y)) in s.points.iter().enumerate() {
-                let part = if s.kind == SeriesKind::Segments {
+                let part = if matches!(s.kind, SeriesKind::Segments | SeriesKind::Cells) {
                     i / 2
                 } else {
                     occurrence

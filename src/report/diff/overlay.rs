@@ -107,6 +107,7 @@ fn kind_of(name: &str) -> Option<CsvKind> {
         "bars" => CsvKind::Series(SeriesKind::Bars),
         "stems" => CsvKind::Series(SeriesKind::Stems),
         "segments" => CsvKind::Series(SeriesKind::Segments),
+        "cells" => CsvKind::Series(SeriesKind::Cells),
         _ => return None,
     })
 }
@@ -159,7 +160,7 @@ pub fn parse_csv(text: &str) -> Result<CsvFigure, String> {
             s.name == f[0]
                 && s.kind == kind
                 && match kind {
-                    CsvKind::Series(SeriesKind::Segments) => part >= last_part,
+                    CsvKind::Series(SeriesKind::Segments | SeriesKind::Cells) => part >= last_part,
                     _ => part == last_part && !restarts(&s.points, point[0]),
                 }
         });
@@ -303,7 +304,10 @@ fn series_change(old: &CsvSeries, new: &CsvSeries, sx: f64, sy: f64) -> f64 {
             })
             .fold(0.0, f64::max);
     }
-    let curve = !matches!(old.kind, CsvKind::Series(SeriesKind::Segments));
+    let curve = !matches!(
+        old.kind,
+        CsvKind::Series(SeriesKind::Segments | SeriesKind::Cells)
+    );
     if curve && monotonic(&old.points) && monotonic(&new.points) {
         let mut worst: f64 = 0.0;
         let mut any = false;
@@ -334,6 +338,10 @@ fn series(s: &CsvSeries, kind: SeriesKind, name: String) -> Series {
         SeriesKind::Segments => {
             let segs: Vec<[(f64, f64); 2]> = pts.chunks_exact(2).map(|w| [w[0], w[1]]).collect();
             Series::segments(name, &segs)
+        }
+        SeriesKind::Cells => {
+            let cells: Vec<[(f64, f64); 2]> = pts.chunks_exact(2).map(|w| [w[0], w[1]]).collect();
+            Series::cells(name, &cells)
         }
     }
 }
@@ -370,6 +378,7 @@ fn kind_name(kind: CsvKind) -> &'static str {
         CsvKind::Series(SeriesKind::Bars) => "bars",
         CsvKind::Series(SeriesKind::Stems) => "stems",
         CsvKind::Series(SeriesKind::Segments) => "segments",
+        CsvKind::Series(SeriesKind::Cells) => "cells",
     }
 }
 
@@ -513,8 +522,9 @@ pub fn overlay(id: &str, title: &str, old: &CsvFigure, new: &CsvFigure) -> Overl
                     n = n.marker(*markers.next().expect("cycle"));
                 }
                 let o = old_twin.map(|o| old_style(series(o, kind, String::new()), kind));
-                if kind == SeriesKind::Segments {
-                    // Geometry: OLD underneath, so that unchanged edges show NEW's colour.
+                if matches!(kind, SeriesKind::Segments | SeriesKind::Cells) {
+                    // Geometry and colour maps: OLD underneath, so that what is unchanged
+                    // shows NEW's colour.
                     fig.series.extend(o);
                     fig.series.push(n.width(1));
                 } else {
