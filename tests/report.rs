@@ -160,6 +160,8 @@ fn quick_paper_report_holds_every_figure_inline_with_data_and_valid_links() {
         "benchmark-ecdf-b",
         "benchmark-ecdf-c",
         "benchmark-ecdf-d",
+        "face-h-nominal",
+        "face-d-p33",
     ] {
         assert!(ids.contains(id), "figure {id} missing; have {ids:?}");
     }
@@ -178,6 +180,7 @@ fn quick_paper_report_holds_every_figure_inline_with_data_and_valid_links() {
         "worst-stable-e_worst",
         "robust-g-quantiles",
         "robust-g-relief",
+        "face-k-h-beta",
         "benchmark-finals",
         "benchmark-targets",
         "benchmark-tests",
@@ -192,10 +195,12 @@ fn quick_paper_report_holds_every_figure_inline_with_data_and_valid_links() {
     // The paper's values stand beside ours: Table 2's base radius, Table 4's tip relief.
     assert!(html.contains("39.467") && html.contains("60.61"));
     assert!(html.contains("D (paper)") && html.contains("E (paper)"));
-    // The outline: a section per result of the paper (8), beyond the paper (5, the tooth
-    // stresses last), appendices A–E.
+    // The face section says what the crowning does over the tilts and why K_Hβ departs from ISO.
+    assert!(html.contains("K_Hβ goes from") && html.contains("Why K_Hβ departs from ISO 6336-1"));
+    // The outline: a section per result of the paper (8), beyond the paper (6, the tooth
+    // stresses and the face width last), appendices A–F.
     let sections = html.matches("<section id=\"sec-").count();
-    assert_eq!(sections, 18, "18 sections");
+    assert_eq!(sections, 20, "20 sections");
     let at = |s: &str| html.find(s).unwrap_or_else(|| panic!("no {s}"));
     assert!(at("id=\"sec-1\"") < at("id=\"tab-paper-checks\""));
     assert!(at("id=\"tab-paper-checks\"") < at("id=\"sec-2\""));
@@ -212,6 +217,8 @@ fn quick_paper_report_holds_every_figure_inline_with_data_and_valid_links() {
         "fig-continuation-a-nominal",
         "fig-benchmark-ecdf-b",
         "tab-benchmark-tests",
+        "fig-face-h-nominal",
+        "tab-face-k-h-beta",
     ] {
         assert!(
             at(&format!("id=\"{main}\"")) < appendices,
@@ -226,6 +233,8 @@ fn quick_paper_report_holds_every_figure_inline_with_data_and_valid_links() {
         "fig-benchmark-ecdf-c",
         "tab-benchmark-targets",
         "fig-k-chart-g-pinion",
+        "fig-face-d-nominal",
+        "fig-face-h-p33",
     ] {
         assert!(
             at(&format!("id=\"{detail}\"")) > appendices,

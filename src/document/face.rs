@@ -94,7 +94,8 @@ pub(super) fn section(doc: &Doc) -> Option<Section> {
             sig(length * 1e3, 3)
         ),
     };
-    // One colour scale for every pattern, so that the figures compare.
+    // One colour scale for every pattern, so that the figures compare: the line load over its
+    // mean, whose largest value is K_Hβ.
     let drawn: Vec<(&CaseRun, &str)> = cases
         .iter()
         .flat_map(|c| c.result.loads.iter().map(move |l| (*c, l.name.as_str())))
@@ -102,9 +103,9 @@ pub(super) fn section(doc: &Doc) -> Option<Section> {
     let peak = drawn
         .iter()
         .filter_map(|(c, l)| at(c, l, largest))
-        .flat_map(|f| f.line_load_n_per_mm.iter().flatten().copied())
+        .map(|f| f.k_h_beta_max)
         .fold(0.0, f64::max);
-    let top = nice_ceil(peak);
+    let step = level_step(peak);
     let main_id = doc.id(&["face", &shown.name, main_load]);
     s = s.text(format!(
         "Not in the paper. The cases {} are also analysed across the face: the loaded face is \
@@ -129,27 +130,108 @@ pub(super) fn section(doc: &Doc) -> Option<Section> {
         } else {
             doc.id(&["face", &case.name, load])
         };
-        let fig = pattern(doc, (id, case, load), (f, largest), top);
+        let fig = pattern(doc, (id, case, load), (f, largest), step);
         s = if case.name == shown.name && *load == main_load {
             s.figure(fig)
         } else {
             s.figure_in(Appendix::Face, fig)
         };
     }
-    Some(s.table(k_table(doc, &cases)))
+    s = s.table(k_table(doc, &cases));
+    if let Some(text) = iso_check(&cases) {
+        s = s.text(text);
+    }
+    Some(s)
+}
+
+/// The STE of `case` at `load` on the aligned face: its face result at zero misalignment, else
+/// the load's own STE where the load is not misaligned.
+fn aligned<'a>(case: &'a CaseRun, load: &str) -> Option<&'a crate::contact::SteResult> {
+    at(case, load, 0.0).map(|f| &f.ste).or_else(|| {
+        let l = case.result.loads.iter().find(|l| l.name == load)?;
+        l.face.is_none().then_some(&l.ste)
+    })
+}
+
+/// ISO 6336-1's K_Hβ (method C) for the net tilt `tilt_um` (µm) of a straight face of width
+/// `b` (m) at force `force` (N) on a mesh of stiffness `k` (N/m).
+fn iso(tilt_um: f64, k: f64, b: f64, force: f64) -> f64 {
+    iso_face_load_factor(tilt_um * 1e-6, k / b, b, force)
+}
+
+/// The face width (m) of a face result: twice its first slice centre times the slices.
+fn face_width(f: &FaceResult) -> f64 {
+    2e-3 * f.face_position_mm.first().copied().unwrap_or(0.0) * f.face_slices as f64
+}
+
+/// Where the slice model departs from ISO 6336-1's formula, read from the straight cases: at
+/// each tilted position with one pair in contact, K_Hβ against ISO's value at that position's
+/// aligned stiffness k(θ) = F/δ(θ); and how many of the worst positions share the load between
+/// pairs. `None` without a straight case at a tilt.
+fn iso_check(cases: &[&CaseRun]) -> Option<String> {
+    let (mut single, mut shared, mut rows) = (0.0_f64, 0, 0);
+    let mut any = false;
+    for case in cases.iter().filter(|c| c.result.lead.is_none()) {
+        for l in &case.result.loads {
+            let Some(flat) = aligned(case, &l.name) else {
+                continue;
+            };
+            for f in l.misaligned.iter().filter(|f| f.tilt_um != 0.0) {
+                let b = face_width(f);
+                let pairs = |p: usize| f.ste.load_share[p].iter().filter(|&&x| x > 0.0).count();
+                for (p, (&k, &kh)) in flat.k_n_per_m.iter().zip(&f.k_h_beta).enumerate() {
+                    if pairs(p) == 1 {
+                        any = true;
+                        let reference = iso(f.tilt_um, k, b, f.ste.force_n);
+                        single = single.max((kh / reference - 1.0).abs());
+                    }
+                }
+                let worst = f
+                    .k_h_beta
+                    .iter()
+                    .enumerate()
+                    .max_by(|a, b| a.1.total_cmp(b.1))
+                    .map(|(p, _)| p);
+                rows += 1;
+                shared += usize::from(worst.is_some_and(|p| pairs(p) > 1));
+            }
+        }
+    }
+    any.then(|| {
+        format!(
+            "Why K_Hβ departs from ISO 6336-1's value: ISO's formula takes one pair of flanks of \
+             one linear stiffness. Where one pair carries the load, the slice model's K_Hβ at \
+             each position is within {} % of the formula at that position's own stiffness \
+             k(θ) = F/δ(θ) of the aligned face. The worst position of {shared} of the {rows} \
+             tilted rows of straight faces has two pairs sharing the load, which one stiffness \
+             of one pair does not describe.",
+            sig(100.0 * single, 2)
+        )
+    })
+}
+
+/// The width of a colour level of the contact patterns (in units of the mean line load): the
+/// finest of 1/8, 1/4, 1/2, 1 whose 8 levels reach `peak` (the largest K_Hβ drawn) within 2 %,
+/// so that a K_Hβ of 2.003 keeps levels of 1/4; the last level is open upwards.
+fn level_step(peak: f64) -> f64 {
+    [0.125, 0.25, 0.5, 1.0]
+        .into_iter()
+        .find(|s| s * LEVELS.len() as f64 >= peak * 0.98)
+        .unwrap_or(nice_ceil(peak / LEVELS.len() as f64))
 }
 
 /// The contact pattern of `case` at `load` from its face result `f` at misalignment
-/// `tilt_um`: one cell per position and slice, coloured by the mesh line load in 8 levels
-/// up to `top` (N/mm).
+/// `tilt_um`: one cell per position and slice, coloured by the mesh line load over its mean
+/// F/b in 8 levels of width `level`.
 fn pattern(
     doc: &Doc,
     (id, case, load): (String, &CaseRun, &str),
     (f, tilt_um): (&FaceResult, f64),
-    top: f64,
+    level: f64,
 ) -> Figure {
     let n = f.face_slices;
-    let width = 2.0 * f.face_position_mm.first().copied().unwrap_or(0.0) * n as f64;
+    let width = 1e3 * face_width(f);
+    let mean = f.ste.force_n / width;
     let cycle = 360.0 / f64::from(doc.study.pair.gears[0].teeth());
     let step = cycle / f.ste.positions as f64;
     let mut levels: Vec<Vec<[(f64, f64); 2]>> = vec![Vec::new(); LEVELS.len()];
@@ -159,12 +241,11 @@ fn pattern(
             if load <= 0.0 {
                 continue;
             }
-            let k = ((load / top * LEVELS.len() as f64) as usize).min(LEVELS.len() - 1);
+            let k = ((load / mean / level) as usize).min(LEVELS.len() - 1);
             let y = s as f64 * width / n as f64;
             levels[k].push([(x - 0.5 * step, y), (x + 0.5 * step, y + width / n as f64)]);
         }
     }
-    let band = top / LEVELS.len() as f64;
     let mut fig = Figure::new(
         id,
         format!(
@@ -177,22 +258,28 @@ fn pattern(
         Axis::new("Position across the face", "mm").range(0.0, width),
     )
     .caption(format!(
-        "Mesh line load (all pairs in contact, N/mm along the line of action) over one mesh \
-         cycle ({} positions) and across the face ({} slices); the legend is the colour scale, \
-         the same in every contact pattern of this report; blank: no load. Where the colours \
-         crowd at one end the tilt has closed the flanks there; K_Hβ = {} (largest line load \
-         over the mean, at the worst position).",
+        "Mesh line load (all pairs in contact, along the line of action) over one mesh cycle \
+         ({} positions) and across the face ({} slices), in units of its mean F/b = {} N/mm at \
+         this load; the legend is the colour scale, the same in every contact pattern of this \
+         report; blank: no load. Light cells at one end and dark at the other: the tilt has \
+         closed the flanks at the light end. K_Hβ = {}: the largest line load over F/b, at the \
+         worst position, the slices extrapolated to the ends of the face.",
         f.ste.positions,
         n,
+        sig(mean, 3),
         sig(f.k_h_beta_max, 3)
     ))
     .legend(LegendPosition::Right);
     for (k, cells) in levels.iter().enumerate().rev() {
-        let name = format!(
-            "{}–{} N/mm",
-            sig(k as f64 * band, 3),
-            sig((k + 1) as f64 * band, 3)
-        );
+        let name = if k + 1 == LEVELS.len() {
+            format!("≥ {} × F/b", sig(k as f64 * level, 3))
+        } else {
+            format!(
+                "{}–{} × F/b",
+                sig(k as f64 * level, 3),
+                sig((k + 1) as f64 * level, 3)
+            )
+        };
         fig = fig.with_series(Series::cells(name, cells).color(LEVELS[k]));
     }
     fig
@@ -201,13 +288,6 @@ fn pattern(
 /// K_Hβ, the STE's harmonics and peak-to-peak of every analysed case at every load and
 /// misalignment, with ISO 6336-1's method C value for a straight face beside K_Hβ.
 fn k_table(doc: &Doc, cases: &[&CaseRun]) -> Table {
-    let b = doc
-        .study
-        .pair
-        .gears
-        .iter()
-        .map(|g| g.data.face_width)
-        .fold(f64::INFINITY, f64::min);
     let mut t = Table::new(
         doc.id(&["face", "k-h-beta"]),
         "The face load factor K_Hβ and the STE at every load and misalignment",
@@ -225,25 +305,23 @@ fn k_table(doc: &Doc, cases: &[&CaseRun]) -> Table {
         "K_Hβ: the largest line load over the mean (F/b), at the worst position of the mesh \
          cycle. ISO 6336-1 method C: x = F_βy c_γβ b/(2F_m), K_Hβ = 1 + x for x ≤ 1 and 2√x \
          beyond, with F_βy the net tilt (no running-in allowance), c_γβ = k₀/b from this \
-         analysis' mean mesh stiffness and F_m the force along the line of action; it holds \
-         for a straight face only, so it is given for the cases without lead modification.",
+         analysis' mean mesh stiffness k₀ of the aligned face (F/δ averaged over the mesh \
+         cycle) and F_m the force along the line of action; it holds for a straight face \
+         only, so it is given for the cases without lead modification.",
     );
     for case in cases {
         let straight = case.result.lead.is_none();
         for l in &case.result.loads {
             for f in &l.misaligned {
-                let iso =
-                    iso_face_load_factor(f.tilt_um * 1e-6, f.ste.k0_n_per_m / b, b, f.ste.force_n);
+                let iso = aligned(case, &l.name)
+                    .filter(|_| straight)
+                    .map(|a| iso(f.tilt_um, a.k0_n_per_m, face_width(f), f.ste.force_n));
                 t = t.row(vec![
                     case.name.clone(),
                     l.name.clone(),
                     sig(f.tilt_um - lead_tilt_um(case), 3),
                     format!("{:.3}", f.k_h_beta_max),
-                    if straight {
-                        format!("{iso:.3}")
-                    } else {
-                        "–".into()
-                    },
+                    iso.map_or("–".into(), |k| format!("{k:.3}")),
                     harmonic_mean(&f.ste, TABLE_HARMONICS)
                         .map_or("–".into(), |h| format!("{h:.4}")),
                     format!("{:.3}", f.ste.peak_to_peak_um),
@@ -355,6 +433,23 @@ fn findings(
         d.name,
         sig(hd0, 3),
     );
+    text += &format!(
+        " From f_ma = {} to {} µm {}'s K_Hβ goes from {:.2} to {:.2}, {}'s from {:.2} to {:.2}{}",
+        sig(aligned, 3),
+        sig(tilted, 3),
+        c.name,
+        kc0,
+        kct,
+        d.name,
+        kd0,
+        kdt,
+        if kct > kdt {
+            ": up to this tilt the crowning concentrates the load more than the tilt does on \
+             the straight face, and what it buys is a smoother STE."
+        } else {
+            ": at this tilt the crowning also lowers the load concentration."
+        }
+    );
     // The objective weighs the STE only: say so where the crowning runs to its bound.
     if let Some(range) = doc
         .study
@@ -375,4 +470,18 @@ fn findings(
         );
     }
     text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn colour_levels_are_the_finest_whose_eight_reach_the_peak() {
+        assert_eq!(level_step(1.0), 0.125);
+        assert_eq!(level_step(1.5), 0.25);
+        assert_eq!(level_step(2.003), 0.25);
+        assert_eq!(level_step(2.8), 0.5);
+        assert_eq!(level_step(20.0), 5.0);
+    }
 }
