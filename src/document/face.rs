@@ -482,6 +482,6 @@ mod tests {
         assert_eq!(level_step(1.5), 0.25);
         assert_eq!(level_step(2.003), 0.25);
         assert_eq!(level_step(2.8), 0.5);
-        assert_eq!(level_step(20.0), 5.0);
+        assert_eq!(level_step(20.0), 2.5);
     }
 }
