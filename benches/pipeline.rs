@@ -74,11 +74,17 @@ fn bench(c: &mut Criterion) {
         samples: 1,
         ..study.tolerance.unwrap()
     };
+    let perturbed = |[p, g]: &[spurlab::contact::FlankProfile; 2],
+                     _: &spurlab::tolerance::DrawnTilt| {
+        engine
+            .evaluator
+            .evaluate([p, g], torque)
+            .map_err(|e| e.to_string())
+    };
     let mc = MonteCarlo {
         pair: &study.pair,
-        evaluator: &engine.evaluator,
+        ste: &perturbed,
         relief: paper_d,
-        torque,
         nominal: &ste_d,
         tolerance,
         sweep: study.dynamics.sweep,

@@ -1193,15 +1193,49 @@ fn bad_misalignment_lists_and_lead_optimization_are_rejected() {
     );
 }
 
+/// The Monte-Carlo runs across the face (with drawn tilts where the tolerances have them), so
+/// a misaligned first load, once refused, is a valid study.
 #[test]
-fn a_monte_carlo_on_a_misaligned_load_is_rejected() {
+fn a_monte_carlo_on_a_misaligned_load_is_accepted() {
     let text = paper_with(
         "{name: nominal, torque_nm: 470.0}",
         "{name: nominal, torque_nm: 470.0, misalignment_um: 10}",
     );
-    rejects(
-        "misaligned_monte_carlo",
-        &text,
-        &["cases.F.monte_carlo", "plane contact model", "`nominal`"],
+    let path = scratch_study("misaligned_monte_carlo", &text);
+    let out = spurlab(&["check", path.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
     );
+}
+
+#[test]
+fn a_negative_or_too_wide_tilt_tolerance_is_rejected() {
+    for (name, key, v) in [
+        ("f_hb_negative", "f_hb_um", "-1"),
+        ("f_ma_wide", "f_ma_um", "40"),
+    ] {
+        let text = paper_with("# section 4.4\n", &format!("# section 4.4\n  {key}: {v}\n"));
+        rejects(
+            name,
+            &text,
+            &[&format!("tolerance.{key}"), "outside [0, 25]"],
+        );
+    }
+}
+
+#[test]
+fn an_influence_coupling_of_no_length_is_rejected() {
+    for (name, length) in [("influence_zero", "0"), ("influence_negative", "-2")] {
+        let text = paper_with(
+            "  positions: 15",
+            &format!("  positions: 15\n  face_coupling: {{law: influence, length_mm: {length}}}"),
+        );
+        rejects(
+            name,
+            &text,
+            &["ste.face_coupling.length_mm", "must be positive"],
+        );
+    }
 }

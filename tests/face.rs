@@ -2,7 +2,7 @@
 //! an objective over misalignments is the mean of the slice model's separate evaluations, and
 //! a straight, aligned design stays on the plane model, bit for bit.
 
-use spurlab::contact::FaceAlignment;
+use spurlab::contact::{FaceAlignment, FaceCoupling};
 use spurlab::fe::ComplianceCache;
 use spurlab::run::{Design, Engine, profiles};
 use spurlab::study::{CaseProfile, Load, Study};
@@ -104,4 +104,32 @@ fn a_straight_aligned_design_stays_plane_a_misaligned_load_goes_across_the_face(
     assert!(face.k_h_beta_max > 1.1, "{}", face.k_h_beta_max);
     let q = &face.line_load_n_per_mm[0];
     assert!(q[0] > q[q.len() - 1], "{q:?}");
+}
+
+/// `ste.face_coupling: {law: influence}` takes the module's default length and writes it into
+/// the resolved study; a given length is taken as it stands.
+#[test]
+fn the_influence_coupling_takes_its_length_from_the_module_or_the_study() {
+    let text = crate::util::paper_with(
+        "  positions: 15",
+        "  positions: 15\n  face_coupling: {law: influence}",
+    );
+    let path = crate::util::scratch_study("influence_default", &text);
+    let (study, source) = spurlab::study::load_with_source(&path).unwrap();
+    let module = study.pair.gears[0].data.module;
+    assert_eq!(
+        study.ste.face.coupling,
+        FaceCoupling::Influence {
+            length: spurlab::contact::INFLUENCE_LENGTH_PER_MODULE * module
+        }
+    );
+    let resolved = serde_yaml::to_string(&source.resolved.ste.face_coupling).unwrap();
+    assert!(resolved.contains("law: influence") && resolved.contains("length_mm: 4.05"));
+    let given =
+        spurlab::study::parse(&text.replace("{law: influence}", "{law: influence, length_mm: 5}"))
+            .unwrap();
+    assert_eq!(
+        given.ste.face.coupling,
+        FaceCoupling::Influence { length: 5e-3 }
+    );
 }

@@ -218,3 +218,79 @@ fn draws_do_not_depend_on_the_thread_count_or_the_order_of_designs() {
     let run = || minimize(&f, &bounds, &ga, study.seed, 7).unwrap();
     assert_eq!(in_pool(1, run), in_pool(2, run));
 }
+
+/// With tolerances of f_Hβ and f_ma each sample is tilted across the face: the static quantile
+/// is the quantile of the K slice-model solves at the drawn tilts, done here one by one, and
+/// the tilts load one end of the face (K_Hβ > 1).
+#[test]
+fn drawn_tilts_reach_the_slice_model_of_every_sample() {
+    use spurlab::contact::FaceAlignment;
+    let mut study = quick();
+    let compliance = ComplianceCache::new(None)
+        .pair(&study.pair, &study.ste.fe)
+        .unwrap();
+    let name = "ste_h7_loads_p90";
+    let tolerance = study.tolerance.as_mut().unwrap();
+    tolerance.f_hb = 15e-6;
+    tolerance.f_ma = 15e-6;
+    let tolerance = *tolerance;
+    let engine = Engine::new(&study, &compliance).unwrap();
+    let robust = &study.objectives[name];
+    let samples = robust.quantile.unwrap().samples;
+    let base = Objective {
+        quantile: None,
+        ..robust.clone()
+    };
+    let relief = fixed(&study, "D_paper");
+    let value = engine.objective(robust, &relief).unwrap();
+    let chart = KChart::new(&study.pair, &relief, &tolerance);
+    let mut largest_k_h_beta: f64 = 0.0;
+    let separate: Vec<f64> = (0..samples)
+        .map(|k| {
+            let tilt = chart.tilt(&robust::draw(study.seed, name, tolerance.profile_points, k));
+            assert!(tilt.misalignment != 0.0 && tilt.slope_deviation[0] != 0.0);
+            let [p, g] = sample_profiles(&study, name, &relief, k);
+            base.loads
+                .iter()
+                .map(|&i| {
+                    let load = &study.loads[i];
+                    let (leads, misalignment) = tilt.apply(&study.leads, load.misalignment);
+                    let face = engine
+                        .face
+                        .evaluate(
+                            [&p, &g],
+                            &FaceAlignment {
+                                leads,
+                                misalignment,
+                            },
+                            load.torque,
+                        )
+                        .unwrap();
+                    largest_k_h_beta = largest_k_h_beta.max(face.k_h_beta_max);
+                    face.ste.ste_harmonics[..7]
+                        .iter()
+                        .map(|h| h.amplitude_um)
+                        .sum::<f64>()
+                        / 7.0
+                })
+                .sum::<f64>()
+                / base.loads.len() as f64
+        })
+        .collect();
+    let by_hand = quantile_by_hand(separate, 0.9);
+    assert!(
+        (value - by_hand).abs() < 1e-9 * by_hand,
+        "{value} against {by_hand}"
+    );
+    assert!(largest_k_h_beta > 1.1, "K_Hβ {largest_k_h_beta}");
+    // Without the tilt tolerances the same draws give the plane model's quantile.
+    let mut plain = study.clone();
+    let t = plain.tolerance.as_mut().unwrap();
+    t.f_hb = 0.0;
+    t.f_ma = 0.0;
+    let flat = Engine::new(&plain, &compliance)
+        .unwrap()
+        .objective(&plain.objectives[name], &relief)
+        .unwrap();
+    assert!(flat != value, "the tilts changed nothing: {flat}");
+}

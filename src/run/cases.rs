@@ -527,18 +527,17 @@ fn monte_carlo(
         return Ok(None);
     }
     let load = &study.loads[case.loads[0]];
-    let (relief, nominal) = match run {
-        Some(r) => (r.relief, r.result.loads[0].ste.clone()),
+    let (relief, leads, nominal) = match run {
+        Some(r) => (r.relief, r.leads, r.result.loads[0].ste.clone()),
         None => {
-            // A plane design: validation keeps lead and misalignment from a Monte-Carlo case.
-            let relief = design(engine, &case.name, (done, &mut *memo), progress)?.relief;
-            let ste = engine.ste(&relief, load.torque).map_err(|e| {
+            let design = design(engine, &case.name, (done, &mut *memo), progress)?;
+            let (ste, _) = engine.design_ste(&design, load).map_err(|e| {
                 stage_error(
                     "contact",
                     format!("case {}, load {}: {e}", case.name, load.name),
                 )
             })?;
-            (relief, ste)
+            (design.relief, design.leads, ste)
         }
     };
     let reference = done
@@ -564,17 +563,27 @@ fn monte_carlo(
         .values()
         .filter(|o| o.kind != crate::study::ObjectiveKind::DteRmsMean)
         .collect();
-    let measure = |[p, g]: &[crate::contact::FlankProfile; 2]| -> Vec<Option<f64>> {
+    let measure = |[p, g]: &[crate::contact::FlankProfile; 2],
+                   tilt: &crate::tolerance::DrawnTilt|
+     -> Vec<Option<f64>> {
         statics
             .iter()
-            .map(|o| engine.static_value(o, [p, g]).ok())
+            .map(|o| engine.static_value_tilted(o, [p, g], &leads, tilt).ok())
             .collect()
+    };
+    // The perturbed pair on the plane model where nothing departs from a straight, aligned
+    // face, else across it: the design's leads and the load's misalignment with the sample's
+    // tilt.
+    let ste = |[p, g]: &[crate::contact::FlankProfile; 2], tilt: &crate::tolerance::DrawnTilt| {
+        let (leads, m) = tilt.apply(&leads, load.misalignment);
+        engine
+            .ste_aligned([p, g], &leads, (load.torque, m))
+            .map(|(ste, _)| ste)
     };
     let mc = MonteCarlo {
         pair: &study.pair,
-        evaluator: &engine.evaluator,
+        ste: &ste,
         relief,
-        torque: load.torque,
         nominal: &nominal,
         tolerance,
         sweep: study.dynamics.sweep,

@@ -16,7 +16,7 @@ use crate::dynamics::{
 use crate::fe::{GearCompliance, RootStressTable};
 use crate::gear::{LeadModification, Relief};
 use crate::study::{Load, Objective, ObjectiveKind, Quantile, Study};
-use crate::tolerance::{KChart, perturbed_mesh, robust};
+use crate::tolerance::{DrawnTilt, KChart, perturbed_mesh, robust};
 
 use super::design::Design;
 
@@ -282,6 +282,18 @@ impl<'a> Engine<'a> {
         }
     }
 
+    /// [`Self::points`] with the sample's `tilt` added to each misalignment.
+    fn tilted_points(&self, objective: &Objective, tilt: &DrawnTilt) -> Vec<(f64, f64)> {
+        let points = self.points(objective);
+        if *tilt == DrawnTilt::default() {
+            return points;
+        }
+        points
+            .into_iter()
+            .map(|(t, m)| (t, m + tilt.misalignment))
+            .collect()
+    }
+
     /// The measure of a static objective on the flank profiles `flanks` (which may carry
     /// profile deviations) with the gears' leads: [`Self::static_value_with`].
     pub fn static_value(
@@ -302,6 +314,20 @@ impl<'a> Engine<'a> {
         flanks: [&FlankProfile; 2],
         leads: &[LeadModification; 2],
     ) -> Result<f64, String> {
+        self.static_value_tilted(objective, flanks, leads, &DrawnTilt::default())
+    }
+
+    /// [`Self::static_value_with`] for a tolerance sample tilted by `tilt` across the face: its
+    /// slope deviations added to the leads', its misalignment to every point's.
+    pub fn static_value_tilted(
+        &self,
+        objective: &Objective,
+        flanks: [&FlankProfile; 2],
+        leads: &[LeadModification; 2],
+        tilt: &DrawnTilt,
+    ) -> Result<f64, String> {
+        let (leads, _) = tilt.apply(leads, 0.0);
+        let leads = &leads;
         let pick: fn(&SteObjectives) -> f64 = match objective.kind {
             ObjectiveKind::StePeakToPeak => |o| o.peak_to_peak,
             ObjectiveKind::SteHarmonicMean => |o| o.mean_harmonic_amplitude,
@@ -309,7 +335,7 @@ impl<'a> Engine<'a> {
                 return Err(format!("objective {} is not static", objective.name));
             }
         };
-        let points = self.points(objective);
+        let points = self.tilted_points(objective, tilt);
         let mut out = vec![SteObjectives::default(); points.len()];
         if points.iter().all(|&(_, m)| aligned(leads, m).is_none()) {
             let torques: Vec<f64> = points.iter().map(|&(t, _)| t).collect();
@@ -366,7 +392,9 @@ impl<'a> Engine<'a> {
                     study.seed,
                     &objective.name,
                     spec,
-                    &|[p, g]| self.static_value_with(objective, [p, g], &design.leads),
+                    &|[p, g], tilt| {
+                        self.static_value_tilted(objective, [p, g], &design.leads, tilt)
+                    },
                 )
             }
             ObjectiveKind::DteRmsMean => {
@@ -379,23 +407,25 @@ impl<'a> Engine<'a> {
                             .map(|(ste, _)| ste)
                     })
                     .collect::<Result<_, _>>()?;
-                let sample = |[p, g]: &[FlankProfile; 2]| -> Result<f64, String> {
-                    let mut total = 0.0;
-                    for (&point, nominal) in points.iter().zip(&nominal) {
-                        let (perturbed, _) = self.ste_aligned([p, g], &design.leads, point)?;
-                        let (params, _) = perturbed_mesh(
-                            &study.pair,
-                            nominal,
-                            &perturbed,
-                            &tolerance,
-                            (study.dynamics.damping_ratio, study.dynamics.lambda),
-                        );
-                        let mesh = GearMesh::new(&params).map_err(|e| e.to_string())?;
-                        let sw = sweep(&mesh, &objective.sweep).map_err(|e| e.to_string())?;
-                        total += sw.mean_rms().map_err(|e| e.to_string())?;
-                    }
-                    Ok(total / points.len() as f64)
-                };
+                let sample =
+                    |[p, g]: &[FlankProfile; 2], tilt: &DrawnTilt| -> Result<f64, String> {
+                        let mut total = 0.0;
+                        for (&(torque, m), nominal) in points.iter().zip(&nominal) {
+                            let (leads, m) = tilt.apply(&design.leads, m);
+                            let (perturbed, _) = self.ste_aligned([p, g], &leads, (torque, m))?;
+                            let (params, _) = perturbed_mesh(
+                                &study.pair,
+                                nominal,
+                                &perturbed,
+                                &tolerance,
+                                (study.dynamics.damping_ratio, study.dynamics.lambda),
+                            );
+                            let mesh = GearMesh::new(&params).map_err(|e| e.to_string())?;
+                            let sw = sweep(&mesh, &objective.sweep).map_err(|e| e.to_string())?;
+                            total += sw.mean_rms().map_err(|e| e.to_string())?;
+                        }
+                        Ok(total / points.len() as f64)
+                    };
                 robust::quantile_over_samples(
                     &chart,
                     relief,

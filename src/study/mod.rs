@@ -313,6 +313,10 @@ pub struct ToleranceSettings {
     pub harmonics: usize,
     pub samples: usize,
     pub own_stiffness: bool,
+    /// Helix slope deviation tolerance ±f_Hβ per gear (m); 0: not drawn.
+    pub f_hb: f64,
+    /// Mesh misalignment tolerance ±f_ma (m); 0: not drawn.
+    pub f_ma: f64,
 }
 
 /// The optimizer benchmark (see [`raw::RawBenchmark`]): names already resolved.

@@ -224,6 +224,16 @@ pub const RANGES: &[Range] = &[
               small against the tooth",
     },
     Range {
+        key: "tolerance.f_hb_um, tolerance.f_ma_um",
+        min: 0.0,
+        max: 25.0,
+        usual_min: 0.0,
+        usual_max: 25.0,
+        open_min: false,
+        why: "ISO 6336-1 puts f_ma and f_Hβ at 5–25 µm typically; a sample's net tilt (nominal \
+              plus three draws) must stay within the contact search distance (100 µm)",
+    },
+    Range {
         key: "tolerance.relief_band_um",
         min: 0.0,
         max: 1000.0,

@@ -370,8 +370,10 @@ pub struct RawSte {
     /// [`crate::contact::DEFAULT_FACE_SLICES`], from the slices' convergence study.
     #[serde(default = "default_face_slices")]
     pub face_slices: usize,
-    /// How the slices hold together: `{law: independent}` (ISO 6336-1 method C, the default) or
-    /// `{law: pasternak, length_mm: ℓ}` (a Pasternak foundation of coupling length ℓ).
+    /// How the slices hold together: `{law: independent}` (ISO 6336-1 method C, the default),
+    /// `{law: pasternak, length_mm: ℓ}` (a Pasternak foundation of coupling length ℓ) or
+    /// `{law: influence, length_mm: ℓ}` (the sech influence function fitted to a 3D tooth;
+    /// ℓ defaults to [`crate::contact::INFLUENCE_LENGTH_PER_MODULE`] modules).
     #[serde(default)]
     pub face_coupling: RawFaceCoupling,
 }
@@ -384,6 +386,10 @@ pub enum RawFaceCoupling {
     Independent,
     Pasternak {
         length_mm: f64,
+    },
+    Influence {
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        length_mm: Option<f64>,
     },
 }
 
@@ -519,6 +525,14 @@ pub struct RawTolerance {
     /// nominal k(t) and adds only e(t)). Default false.
     #[serde(default)]
     pub own_stiffness: bool,
+    /// Helix slope deviation tolerance ±f_Hβ of each gear (µm over the face): each sample
+    /// draws a normal f_Hβ per gear with `band_sigmas` σ at it. Default 0 (none drawn).
+    #[serde(default)]
+    pub f_hb_um: Option<f64>,
+    /// Mesh misalignment tolerance ±f_ma of the pair (µm over the face): each sample draws a
+    /// normal f_ma with `band_sigmas` σ at it. Default 0 (none drawn).
+    #[serde(default)]
+    pub f_ma_um: Option<f64>,
 }
 
 /// The optimizer benchmark ([`crate::optimize::benchmark`]).

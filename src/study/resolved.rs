@@ -15,7 +15,9 @@
 //! a relief box's lead-crowning range where no case optimizes the lead, an objective's
 //! misalignments where it takes its loads' own, and a case's where it asks for none.
 
-use super::raw::{RawLandmark, RawModifications, RawObjectiveKind, RawRollBound, RawStudy};
+use super::raw::{
+    RawFaceCoupling, RawLandmark, RawModifications, RawObjectiveKind, RawRollBound, RawStudy,
+};
 use super::{CaseProfile, Study};
 
 /// `raw` with every default filled in from the validated `study`.
@@ -50,6 +52,13 @@ pub(super) fn with_defaults(raw: &RawStudy, study: &Study) -> RawStudy {
         l.misalignment_um.get_or_insert(load.misalignment * 1e6);
     }
     r.ste.sector_teeth.get_or_insert(study.ste.fe.sector_teeth);
+    if let (
+        RawFaceCoupling::Influence { length_mm },
+        crate::contact::FaceCoupling::Influence { length },
+    ) = (&mut r.ste.face_coupling, study.ste.face.coupling)
+    {
+        length_mm.get_or_insert(length * 1e3);
+    }
     for b in [&mut r.relief_box.pinion, &mut r.relief_box.gear] {
         b.root_end_roll_deg
             .get_or_insert(RawRollBound::Landmark(RawLandmark::Tif));
@@ -85,6 +94,8 @@ pub(super) fn with_defaults(raw: &RawStudy, study: &Study) -> RawStudy {
         t.profile_points.get_or_insert(v.profile_points);
         t.harmonics.get_or_insert(v.harmonics);
         t.samples.get_or_insert(v.samples);
+        t.f_hb_um.get_or_insert(v.f_hb * 1e6);
+        t.f_ma_um.get_or_insert(v.f_ma * 1e6);
     }
     for (name, c) in &mut r.cases {
         if let Some(v) = study.case(name) {

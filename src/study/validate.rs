@@ -93,7 +93,6 @@ pub fn from_raw(raw: &RawStudy) -> Result<Study> {
         &optimizers,
         &mut warnings,
     )?;
-    plane_monte_carlo(&cases, &loads, &leads)?;
     if let Some(o) = objectives.values().find(|o| o.quantile.is_some()) {
         check(
             tolerance.is_some(),
@@ -539,47 +538,6 @@ fn misalignment_list(
 /// Most misalignments of one list: each is a slice-model solve per load.
 pub const MAX_MISALIGNMENTS: usize = 100;
 
-/// The Monte-Carlo draws profile errors on the plane model: a case that runs one must have no
-/// lead or misalignment for it to ignore (its design, the gears and its first load).
-fn plane_monte_carlo(
-    cases: &[Case],
-    loads: &[Load],
-    leads: &[crate::gear::LeadModification; 2],
-) -> Result<()> {
-    for case in cases.iter().filter(|c| c.monte_carlo) {
-        let field = format!("cases.{}.monte_carlo", case.name);
-        let why = "the Monte-Carlo of manufacturing errors runs on the plane contact model";
-        check(
-            leads.iter().all(|l| l.is_none()),
-            &field,
-            format!("{why}; the gears have lead modifications or helix slope deviations"),
-        )?;
-        let load = &loads[case.loads[0]];
-        check(
-            load.misalignment == 0.0,
-            &field,
-            format!("{why}; its first load `{}` is misaligned", load.name),
-        )?;
-        let mut at = case;
-        loop {
-            match &at.profile {
-                CaseProfile::Optimize { lead: true, .. } => {
-                    return Err(StudyError::invalid(
-                        field,
-                        format!("{why}; its design comes from an optimization of the lead"),
-                    ));
-                }
-                CaseProfile::FromCase(other) => match cases.iter().find(|c| &c.name == other) {
-                    Some(c) => at = c,
-                    None => break,
-                },
-                _ => break,
-            }
-        }
-    }
-    Ok(())
-}
-
 /// Largest diameter of a gear (mm): 1000 teeth of module 100.
 const MAX_DIAMETER_MM: f64 = 1.0e5;
 
@@ -802,6 +760,21 @@ fn ste(
                 format!("must be zero or positive, got {length_mm}"),
             )?;
             crate::contact::FaceCoupling::Pasternak {
+                length: length_mm * MM,
+            }
+        }
+        RawFaceCoupling::Influence { length_mm: None } => {
+            crate::contact::FaceCoupling::influence_for_module(pair.gears[0].data.module)
+        }
+        RawFaceCoupling::Influence {
+            length_mm: Some(length_mm),
+        } => {
+            check(
+                length_mm.is_finite() && length_mm > 0.0,
+                "ste.face_coupling.length_mm",
+                format!("must be positive, got {length_mm}"),
+            )?;
+            crate::contact::FaceCoupling::Influence {
                 length: length_mm * MM,
             }
         }
@@ -1157,7 +1130,16 @@ fn tolerance(
     )?;
     let samples = raw.samples.unwrap_or(200);
     ranges::count("tolerance.samples", samples, 1, ranges::MAX_SAMPLES)?;
+    let mut tilt = |v: Option<f64>, key: &str| -> Result<f64> {
+        let v = v.unwrap_or(0.0);
+        ranges::check("tolerance.f_hb_um, tolerance.f_ma_um", key, v, warnings)?;
+        Ok(v * UM)
+    };
+    let f_hb = tilt(raw.f_hb_um, "tolerance.f_hb_um")?;
+    let f_ma = tilt(raw.f_ma_um, "tolerance.f_ma_um")?;
     Ok(ToleranceSettings {
+        f_hb,
+        f_ma,
         involute_band: raw.involute_band_um * UM,
         relief_band: raw.relief_band_um * UM,
         band_sigmas,

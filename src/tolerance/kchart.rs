@@ -23,12 +23,20 @@
 //! (an even node that a nearby boundary displaces simply goes unused): the common random numbers
 //! of a robust objective ([`super::robust`]), under which a small change of the design makes a
 //! small change of each sample.
+//!
+//! # Tilts across the face
+//! After both gears' normals the draw takes three more: the helix slope deviation f_Hβ of the
+//! pinion and of the gear and the mesh misalignment f_ma (issue 22), each normal with
+//! σ = f/k for the tolerance ±f (`tolerance.f_hb_um`, `tolerance.f_ma_um`; k = `band_sigmas`,
+//! 3 by default: ±3σ at the tolerance). Drawn last from the same stream, they leave the profile
+//! normals as they were; with no tilt tolerance the [`DrawnTilt`] is zero and a sample stays on
+//! the plane model.
 
 use rand::RngExt;
 use rand_distr::StandardNormal;
 use serde::Serialize;
 
-use crate::gear::{Pair, ProfileDeviation, Relief};
+use crate::gear::{LeadModification, Pair, ProfileDeviation, Relief};
 use crate::stats::erfc;
 use crate::study::ToleranceSettings;
 
@@ -59,24 +67,56 @@ const ROOT_START_SLOT: usize = 0;
 const TIP_START_SLOT: usize = 1;
 
 /// Standard normals for the nodes of both gears, independent of the design: per gear, n for
-/// the even nodes then one for the root-relief start and one for the tip-relief start.
+/// the even nodes then one for the root-relief start and one for the tip-relief start; then
+/// the tilts' (see the module doc).
 #[derive(Debug, Clone, PartialEq)]
 pub struct StandardDraw {
     pub gears: [Vec<f64>; 2],
+    /// For f_Hβ of the pinion, f_Hβ of the gear and f_ma.
+    pub tilts: [f64; 3],
 }
 
 impl StandardDraw {
-    /// The draw for `profile_points` even nodes per gear, from `rng` (pinion first).
+    /// The draw for `profile_points` even nodes per gear, from `rng` (pinion first, the tilts
+    /// last).
     pub fn sample(profile_points: usize, rng: &mut impl rand::Rng) -> Self {
-        let mut gear = || -> Vec<f64> {
-            (0..profile_points + 2)
-                .map(|_| rng.sample::<f64, _>(StandardNormal))
-                .collect()
-        };
-        let pinion = gear();
+        let mut normal = || rng.sample::<f64, _>(StandardNormal);
+        let pinion: Vec<f64> = (0..profile_points + 2).map(|_| normal()).collect();
+        let gear: Vec<f64> = (0..profile_points + 2).map(|_| normal()).collect();
+        let tilts = [normal(), normal(), normal()];
         Self {
-            gears: [pinion, gear()],
+            gears: [pinion, gear],
+            tilts,
         }
+    }
+}
+
+/// The tilts of one sample across the face (m): added to a design's helix slope deviations
+/// and to the load's misalignment.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DrawnTilt {
+    /// f_Hβ of the pinion and of the gear.
+    pub slope_deviation: [f64; 2],
+    /// f_ma.
+    pub misalignment: f64,
+}
+
+impl DrawnTilt {
+    /// The leads `leads` and the misalignment `misalignment` (m) with this tilt added; exactly
+    /// the inputs where the tilt is zero.
+    pub fn apply(
+        &self,
+        leads: &[LeadModification; 2],
+        misalignment: f64,
+    ) -> ([LeadModification; 2], f64) {
+        if *self == Self::default() {
+            return (*leads, misalignment);
+        }
+        let mut tilted = *leads;
+        for (lead, d) in tilted.iter_mut().zip(self.slope_deviation) {
+            lead.slope_deviation += d;
+        }
+        (tilted, misalignment + self.misalignment)
     }
 }
 
@@ -87,6 +127,8 @@ pub struct KChart {
     pub band_sigmas: f64,
     /// Even nodes per gear, n.
     pub profile_points: usize,
+    /// The tolerances ±f_Hβ (per gear) and ±f_ma (m) of the tilts drawn across the face.
+    pub tilt_tolerance: [f64; 2],
 }
 
 impl KChart {
@@ -161,6 +203,18 @@ impl KChart {
             gears: [gear(0), gear(1)],
             band_sigmas: settings.band_sigmas,
             profile_points: settings.profile_points,
+            tilt_tolerance: [settings.f_hb, settings.f_ma],
+        }
+    }
+
+    /// The tilt that `draw` stands for: σ = f/k times its tilt normals (zero without
+    /// tolerances).
+    pub fn tilt(&self, draw: &StandardDraw) -> DrawnTilt {
+        let [f_hb, f_ma] = self.tilt_tolerance.map(|f| f / self.band_sigmas);
+        let [p, g, m] = draw.tilts;
+        DrawnTilt {
+            slope_deviation: [f_hb * p, f_hb * g],
+            misalignment: f_ma * m,
         }
     }
 
@@ -220,6 +274,68 @@ mod tests {
             study::CaseProfile::Fixed(r) => *r,
             _ => unreachable!(),
         }
+    }
+
+    #[test]
+    fn the_tilts_come_after_the_profile_normals_with_sigma_at_a_third_of_the_tolerance() {
+        let s = paper();
+        let relief = case_d_paper(&s);
+        let mut t = s.tolerance.unwrap();
+        let n = t.profile_points;
+        // The profile normals are the stream's first 2(n + 2), as before the tilts were drawn.
+        let draw = StandardDraw::sample(n, &mut stream(7, Stage::Robust, &[1]));
+        let mut rng = stream(7, Stage::Robust, &[1]);
+        let plain: Vec<f64> = (0..2 * (n + 2))
+            .map(|_| rng.sample::<f64, _>(StandardNormal))
+            .collect();
+        assert_eq!(plain, [&draw.gears[0][..], &draw.gears[1][..]].concat());
+        let tilts: Vec<f64> = (0..3)
+            .map(|_| rng.sample::<f64, _>(StandardNormal))
+            .collect();
+        assert_eq!(tilts, draw.tilts);
+        // Without tolerances nothing tilts, and the leads and misalignment pass unchanged.
+        let none = KChart::new(&s.pair, &relief, &t).tilt(&draw);
+        assert_eq!(none, DrawnTilt::default());
+        let leads = s.leads;
+        assert_eq!(none.apply(&leads, 3e-6), (leads, 3e-6));
+        // With ±15 µm of f_Hβ and ±9 µm of f_ma: σ = 5 and 3 µm over many draws.
+        t.f_hb = 15e-6;
+        t.f_ma = 9e-6;
+        let chart = KChart::new(&s.pair, &relief, &t);
+        let k = 4000;
+        let drawn: Vec<DrawnTilt> = (0..k)
+            .map(|i| {
+                chart.tilt(&StandardDraw::sample(
+                    n,
+                    &mut stream(7, Stage::Robust, &[i]),
+                ))
+            })
+            .collect();
+        let sd = |f: &dyn Fn(&DrawnTilt) -> f64| {
+            let mean = drawn.iter().map(f).sum::<f64>() / k as f64;
+            let var = drawn.iter().map(|d| (f(d) - mean).powi(2)).sum::<f64>() / k as f64;
+            (mean, var.sqrt())
+        };
+        for (f, sigma) in [
+            (
+                &(|d: &DrawnTilt| d.slope_deviation[0]) as &dyn Fn(&DrawnTilt) -> f64,
+                5e-6,
+            ),
+            (&|d: &DrawnTilt| d.slope_deviation[1], 5e-6),
+            (&|d: &DrawnTilt| d.misalignment, 3e-6),
+        ] {
+            let (mean, sd) = sd(f);
+            // Standard errors at k = 4000: 1.6 % of σ for the mean, 1.1 % for σ.
+            assert!(mean.abs() < 0.06 * sigma, "{mean}");
+            assert!((sd / sigma - 1.0).abs() < 0.05, "{sd}");
+        }
+        let tilt = drawn[0];
+        let (leads2, m) = tilt.apply(&leads, 3e-6);
+        assert_eq!(m, 3e-6 + tilt.misalignment);
+        assert_eq!(
+            leads2[1].slope_deviation,
+            leads[1].slope_deviation + tilt.slope_deviation[1]
+        );
     }
 
     #[test]

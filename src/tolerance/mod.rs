@@ -6,7 +6,7 @@ mod kchart;
 mod montecarlo;
 pub mod robust;
 
-pub use kchart::{GearBand, KChart, StandardDraw, Zone};
+pub use kchart::{DrawnTilt, GearBand, KChart, StandardDraw, Zone};
 pub use montecarlo::{
     BandZone, DrawnProfile, MonteCarlo, MonteCarloResult, Sample, SampleFailure, SampleMeasures,
     SampleOutcome, perturbed_mesh,

@@ -1,8 +1,11 @@
 //! Monte-Carlo of a design under random manufacturing errors (the paper's case F, Fig. 7).
 //!
 //! For each sample s (its own seeded stream, so the draw is the same for any thread count):
-//! 1. draw a random deviation of each gear's profile inside the k-chart ([`KChart::draw`]);
-//! 2. run the loaded contact analysis of the perturbed pair at the load, STE_s(t);
+//! 1. draw a random deviation of each gear's profile inside the k-chart ([`KChart::draw`]),
+//!    and the tilts across the face where the tolerances have them ([`KChart::tilt`]);
+//! 2. run the loaded contact analysis of the perturbed pair at the load, STE_s(t) (the
+//!    caller's: the plane model, or the slice model where the design, the load or the tilt
+//!    departs from a straight, aligned face);
 //! 3. the transmission error the deviation causes, e_s(t) = STE_s(t) − STE_nominal(t), is
 //!    reduced to its first `harmonics` mesh harmonics and fed to the dynamic model as the
 //!    displacement excitation e(τ) of the contact functions (x − e); k(t) stays that of the
@@ -26,7 +29,7 @@ use std::collections::BTreeMap;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::contact::{FlankProfile, LocalContact, SteEvaluator, SteResult};
+use crate::contact::{FlankProfile, SteResult};
 use crate::dynamics::{GearMesh, MeshParameters, SweepSettings, sweep};
 use crate::gear::{Pair, Relief};
 use crate::seeds::{Stage, stream};
@@ -34,18 +37,21 @@ use crate::signal::harmonics_of;
 use crate::stats::quantile;
 use crate::study::ToleranceSettings;
 
-use super::kchart::{KChart, StandardDraw};
+use super::kchart::{DrawnTilt, KChart, StandardDraw};
 use super::robust::perturbed_profiles;
 
+/// The STE of a perturbed pair at the Monte-Carlo's load: its flank profiles and its tilt.
+pub type PerturbedSte<'a> =
+    dyn Fn(&[FlankProfile; 2], &DrawnTilt) -> Result<SteResult, String> + Sync + 'a;
+
 /// What the Monte-Carlo of one design at one load needs.
-pub struct MonteCarlo<'a, L> {
+pub struct MonteCarlo<'a> {
     pub pair: &'a Pair,
-    pub evaluator: &'a SteEvaluator<L>,
+    /// The STE of a sample's perturbed pair at the load.
+    pub ste: &'a PerturbedSte<'a>,
     /// The design (nominal relief of both gears).
     pub relief: [Relief; 2],
-    /// Pinion torque (N m).
-    pub torque: f64,
-    /// STE of the nominal design at that torque.
+    /// STE of the nominal design at the load.
     pub nominal: &'a SteResult,
     pub tolerance: ToleranceSettings,
     pub sweep: SweepSettings,
@@ -63,8 +69,8 @@ pub struct MonteCarlo<'a, L> {
 pub struct SampleMeasures<'a> {
     /// Their names, in the order `f` returns them.
     pub names: Vec<String>,
-    /// The measures of a pair of flank profiles (`None` where one failed).
-    pub f: &'a (dyn Fn(&[FlankProfile; 2]) -> Vec<Option<f64>> + Sync),
+    /// The measures of a pair of flank profiles with its tilt (`None` where one failed).
+    pub f: &'a (dyn Fn(&[FlankProfile; 2], &DrawnTilt) -> Vec<Option<f64>> + Sync),
 }
 
 /// A sample that could not be evaluated.
@@ -142,7 +148,7 @@ pub struct Sample {
 /// A sample's result, or why it could not be evaluated.
 pub type SampleOutcome = Result<Sample, String>;
 
-impl<L: LocalContact + Sync> MonteCarlo<'_, L> {
+impl MonteCarlo<'_> {
     /// Runs `self.tolerance.samples` samples in parallel and summarizes them; `tick` is called
     /// after each. `reference_rms` is case A's RMS at the same speeds, when known.
     pub fn run(
@@ -312,10 +318,9 @@ impl<L: LocalContact + Sync> MonteCarlo<'_, L> {
     fn sample(&self, chart: &KChart, s: usize) -> Result<Sample, String> {
         let draw = StandardDraw::sample(chart.profile_points, &mut self.rng(s));
         let profiles = perturbed_profiles(chart, &self.relief, &draw);
-        let perturbed = self
-            .evaluator
-            .evaluate([&profiles[0], &profiles[1]], self.torque)
-            .map_err(|e| format!("contact analysis: {e}"))?;
+        let tilt = chart.tilt(&draw);
+        let perturbed =
+            (self.ste)(&profiles, &tilt).map_err(|e| format!("contact analysis: {e}"))?;
         let (params, error_um) = perturbed_mesh(
             self.pair,
             self.nominal,
@@ -332,7 +337,7 @@ impl<L: LocalContact + Sync> MonteCarlo<'_, L> {
             measures: self
                 .measures
                 .as_ref()
-                .map_or(Vec::new(), |m| (m.f)(&profiles)),
+                .map_or(Vec::new(), |m| (m.f)(&profiles, &tilt)),
         })
     }
 }

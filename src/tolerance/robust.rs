@@ -7,7 +7,9 @@
 //!
 //! where ε_k(x) are the profile deviations that the k-chart of design x ([`KChart::new`]: its
 //! zones and band widths follow the design's relief) gives to the k-th standard draw z_k
-//! ([`KChart::deviations`]), and Q_q is the type-7 sample quantile ([`crate::stats::quantile`]).
+//! ([`KChart::deviations`]), with the tilts across the face it draws where the tolerances
+//! have them ([`KChart::tilt`]), and Q_q is the type-7 sample quantile
+//! ([`crate::stats::quantile`]).
 //! With q = 0.9, R is the value that 90 % of the manufactured pairs stay below, as far as K
 //! samples can tell.
 //!
@@ -33,7 +35,7 @@ use crate::gear::Relief;
 use crate::seeds::{Stage, name_word, stream};
 use crate::stats::quantile;
 
-use super::kchart::{KChart, StandardDraw};
+use super::kchart::{DrawnTilt, KChart, StandardDraw};
 
 /// Draw `k` of the robust objective named `objective` under study seed `seed`, for
 /// `profile_points` even nodes per gear.
@@ -62,21 +64,25 @@ pub fn perturbed_profiles(
     ]
 }
 
-/// `f` on each of the `samples` perturbed profile pairs of `relief` (draws 0 … K − 1 of
-/// `objective`), in sample order; the first failure, named by its sample, if any.
+/// A measure of a perturbed pair: its flank profiles and its tilt across the face.
+pub type SampleMeasure<'a> =
+    dyn Fn(&[FlankProfile; 2], &DrawnTilt) -> Result<f64, String> + Sync + 'a;
+
+/// `f` on each of the `samples` perturbed pairs of `relief` (draws 0 … K − 1 of `objective`:
+/// profiles and tilt), in sample order; the first failure, named by its sample, if any.
 pub fn sample_values(
     chart: &KChart,
     relief: &[Relief; 2],
     seed: u64,
     objective: &str,
     samples: usize,
-    f: &(dyn Fn(&[FlankProfile; 2]) -> Result<f64, String> + Sync),
+    f: &SampleMeasure,
 ) -> Result<Vec<f64>, String> {
     let values: Vec<Result<f64, String>> = (0..samples)
         .into_par_iter()
         .map(|k| {
             let d = draw(seed, objective, chart.profile_points, k);
-            f(&perturbed_profiles(chart, relief, &d))
+            f(&perturbed_profiles(chart, relief, &d), &chart.tilt(&d))
         })
         .collect();
     values
@@ -93,7 +99,7 @@ pub fn quantile_over_samples(
     seed: u64,
     objective: &str,
     (q, samples): (f64, usize),
-    f: &(dyn Fn(&[FlankProfile; 2]) -> Result<f64, String> + Sync),
+    f: &SampleMeasure,
 ) -> Result<f64, String> {
     let values = sample_values(chart, relief, seed, objective, samples, f)?;
     quantile(values, q).ok_or_else(|| "no tolerance samples".to_string())
