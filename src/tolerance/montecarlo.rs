@@ -65,12 +65,15 @@ pub struct MonteCarlo<'a> {
     pub measures: Option<SampleMeasures<'a>>,
 }
 
+/// Measures of a perturbed pair (its flank profiles and its tilt), `None` where one failed.
+pub type Measures<'a> = dyn Fn(&[FlankProfile; 2], &DrawnTilt) -> Vec<Option<f64>> + Sync + 'a;
+
 /// Named measures of a perturbed pair, evaluated on every sample.
 pub struct SampleMeasures<'a> {
     /// Their names, in the order `f` returns them.
     pub names: Vec<String>,
-    /// The measures of a pair of flank profiles with its tilt (`None` where one failed).
-    pub f: &'a (dyn Fn(&[FlankProfile; 2], &DrawnTilt) -> Vec<Option<f64>> + Sync),
+    /// The measures, in the order of `names`.
+    pub f: &'a Measures<'a>,
 }
 
 /// A sample that could not be evaluated.
