@@ -325,12 +325,6 @@ pub(super) fn lower_first(s: &str) -> String {
     }
 }
 
-/// A colour halfway to white: bars of a published optimum beside the case's own.
-pub(super) fn lighter(c: Rgb) -> Rgb {
-    let mix = |v: u8| ((u16::from(v) + 255) / 2) as u8;
-    Rgb(mix(c.0), mix(c.1), mix(c.2))
-}
-
 /// "a, b and c".
 pub(super) fn and_list(items: &[String]) -> String {
     match items {

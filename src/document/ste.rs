@@ -5,7 +5,7 @@
 use crate::contact::SteResult;
 use crate::report::{Axis, Dash, Figure, LegendPosition, PALETTE, Section, Series, Table};
 
-use super::doc::{Doc, GREY, and_list, lighter, mean_rms, opt, sig};
+use super::doc::{Doc, GREY, and_list, mean_rms, opt, sig};
 use super::fourier::{TABLE_HARMONICS, fourier_curve, harmonic_mean};
 use super::plots::{styled_line, styled_markers};
 
@@ -310,7 +310,7 @@ fn harmonics_figure(doc: &Doc, id: &str, load: &str, cases: &[(&str, &SteResult)
             .collect();
         // A published optimum's bars are a lighter shade of its case's colour.
         let color = if doc.paper_optimum_of(name).is_some() {
-            lighter(st.color)
+            st.color.lighter()
         } else {
             st.color
         };

@@ -13,6 +13,15 @@ use std::fmt::Write as _;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Rgb(pub u8, pub u8, pub u8);
 
+impl Rgb {
+    /// The colour halfway to white: a lighter shade of the same hue (a published optimum's
+    /// bars beside its case's, OLD beside NEW in a diff).
+    pub fn lighter(self) -> Rgb {
+        let mix = |v: u8| ((u16::from(v) + 255) / 2) as u8;
+        Rgb(mix(self.0), mix(self.1), mix(self.2))
+    }
+}
+
 /// The default series colours, in order: the colour-blind-safe palette of Okabe & Ito (2008),
 /// without its yellow (too faint on white). Series without an explicit colour take the next.
 pub const PALETTE: [Rgb; 7] = [

@@ -7,6 +7,7 @@
 //! DIR/index.html        one self-contained file: CSS and every figure's SVG inline, no network
 //! DIR/report.md         the same in Markdown, figures linked as figures/<id>.svg
 //! DIR/figures/<id>.svg  each figure (plotters' SVG backend, sans-serif text, no fonts needed)
+//! DIR/figures/<id>.style.json  how each figure is drawn, without its data ([`FigureStyle`])
 //! DIR/data/<id>.csv     every plotted series of each figure
 //! DIR/results.json      (written by the caller) the numbers that `diff` compares
 //! DIR/manifest.json     [`Manifest`]: study hash, version, revision, compiler, seed, threads,
@@ -36,6 +37,7 @@ mod manifest;
 mod output;
 mod progress;
 mod render;
+mod style;
 mod svg;
 
 pub use context::{
@@ -55,6 +57,7 @@ pub use figure::{
     PALETTE, Rgb, Scale, Series, SeriesKind,
 };
 pub use inside::inside;
+pub use style::{BandStyle, FigureStyle, Look, SeriesStyle};
 pub use manifest::{
     ArchivedStudy, FromScratch, MANIFEST_SCHEMA, Manifest, blake3_hex, canonical_hash,
     cargo_lock_blake3, git_revision, rustc_version,

@@ -280,7 +280,8 @@ pub struct OutputFile {
     pub contents: Vec<u8>,
 }
 
-/// The files of a rendered report: `figures/<id>.svg`, `data/<id>.csv` and one per template.
+/// The files of a rendered report: `figures/<id>.svg`, `figures/<id>.style.json`,
+/// `data/<id>.csv` and one per template.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct RenderedReport {
     /// Files in a fixed order: figures, data, then template outputs.
@@ -575,6 +576,10 @@ pub fn build_view(ctx: &ReportContext) -> Result<(ReportView, Vec<OutputFile>), 
                     files.push(OutputFile {
                         path: PathBuf::from(&view.svg_path),
                         contents: view.svg.clone().into_bytes(),
+                    });
+                    files.push(OutputFile {
+                        path: PathBuf::from(format!("figures/{}.style.json", f.id)),
+                        contents: f.style().to_json(),
                     });
                     data.push(OutputFile {
                         path: PathBuf::from(&view.csv_path),

@@ -17,7 +17,7 @@
 //! are clipped here against a fixed axis range.
 
 use super::figure::{
-    Aspect, Band, Dash, Figure, FigureError, LegendPosition, MARKERS, Marker, PALETTE, Rgb, Scale,
+    Aspect, Band, Dash, Figure, FigureError, LegendPosition, Marker, Rgb, Scale,
     Series, SeriesKind,
 };
 use plotters::coord::Shift;
@@ -711,42 +711,17 @@ struct Resolved {
     marker: Marker,
 }
 
+/// The series' and bands' colours (and the series' markers) as drawn ([`Figure::resolved`]).
 fn resolve(fig: &Figure) -> (Vec<Resolved>, Vec<RGBColor>) {
-    let mut next_color = 0;
-    let mut next_marker = 0;
     let series = fig
-        .series
-        .iter()
-        .map(|s| {
-            let c = s.color.unwrap_or_else(|| {
-                // Segments default to grey: they are background (mesh edges), not data.
-                if s.kind == SeriesKind::Segments {
-                    Rgb(150, 150, 150)
-                } else {
-                    next_color += 1;
-                    PALETTE[(next_color - 1) % PALETTE.len()]
-                }
-            });
-            let m = s.marker.unwrap_or_else(|| {
-                if s.kind.draws_markers() {
-                    next_marker += 1;
-                    MARKERS[(next_marker - 1) % MARKERS.len()]
-                } else {
-                    Marker::Circle
-                }
-            });
-            Resolved {
-                color: color(c),
-                marker: m,
-            }
+        .resolved()
+        .into_iter()
+        .map(|look| Resolved {
+            color: color(look.color),
+            marker: look.marker,
         })
         .collect();
-    let bands = fig
-        .bands
-        .iter()
-        .enumerate()
-        .map(|(i, b)| color(b.color.unwrap_or(PALETTE[i % PALETTE.len()])))
-        .collect();
+    let bands = fig.band_colors().into_iter().map(color).collect();
     (series, bands)
 }
 

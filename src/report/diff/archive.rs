@@ -6,6 +6,7 @@
 //! CLI exits with [`DiffError::EXIT_CODE`].
 
 use super::super::manifest::Manifest;
+use super::super::style::FigureStyle;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
@@ -247,6 +248,22 @@ impl Archive {
             path,
             message: "not UTF-8 text".into(),
         })
+    }
+
+    /// The style record of figure `id` (`figures/<id>.style.json`), `None` when the archive
+    /// has none (it was written before style records).
+    pub fn figure_style(&self, id: &str) -> Result<Option<FigureStyle>, DiffError> {
+        let path = self
+            .folder()
+            .join("figures")
+            .join(format!("{id}.style.json"));
+        if !path.is_file() {
+            return Ok(None);
+        }
+        let bytes = read(&path)?;
+        serde_json::from_slice(&bytes)
+            .map(Some)
+            .map_err(|source| DiffError::Json { path, source })
     }
 
     /// The title of figure `id`: the `<title>` of its SVG, if the archive has it.

@@ -46,7 +46,8 @@ pub fn compare_figures(old: &Archive, new: &Archive) -> FigureComparison {
         .map(|id| {
             let read = |arch: &Archive| -> Result<_, String> {
                 let text = arch.figure_csv(id).map_err(|e| e.to_string())?;
-                parse_csv(&text)
+                let style = arch.figure_style(id).map_err(|e| e.to_string())?;
+                parse_csv(&text, style)
                     .map_err(|e| format!("{}: {e}", arch.folder().join("data").display()))
             };
             let title = new
@@ -339,10 +340,15 @@ fn stage_table(diff: &Diff, i: usize, g: &GroupSummary) -> Table {
 
 fn caption(diff: &Diff, o: &Overlay) -> String {
     let mut c = format!(
-        "OLD ({}) grey and dashed, markers as crosses, over NEW ({}) solid in colour. ",
+        "OLD ({}) dashed in a lighter shade of each series' colour, markers as crosses, over \
+         NEW ({}) as the report drew it. ",
         diff.old.path.display(),
         diff.new.path.display()
     );
+    if !o.styled {
+        c += "Neither archive holds this figure's style record (written before there were \
+               any): the axes are fitted to the data and the series take the palette in order. ";
+    }
     if o.change == 0.0 {
         c += "The two agree: every plotted number is the same.";
     } else {
@@ -456,9 +462,12 @@ pub fn diff_page(diff: &Diff) -> (ReportContext, Vec<OutputFile>) {
     }
     let mut figs = Section::new("Figures").text(format!(
         "Every figure that both archives have, redrawn from both data/<id>.csv files, the \
-         largest change first. OLD is grey and dashed, NEW solid in its colour; the legend \
-         names NEW's series. The change of a figure is the largest distance between matched \
-         points as a share of the axis span. {changed} of {n} differ."
+         largest change first, on the axes of the report's figure (from its style record, \
+         figures/<id>.style.json). NEW is drawn as in its report, OLD over it dashed in a \
+         lighter shade of the same colour; the legend names NEW's series. The change of a \
+         figure is the largest distance between matched points as a share of the axis span \
+         as drawn (in decades on a log axis); markers, such as bifurcations, are matched by \
+         nearest speed. {changed} of {n} differ."
     ));
     let list = |v: &[String]| {
         if v.is_empty() {
