@@ -37,6 +37,41 @@ fn copy_tree(from: &Path, to: &Path) {
     }
 }
 
+/// The number of SVG files in a folder (a report's `figures/` also holds style records).
+fn svg_count(dir: &Path) -> usize {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "svg"))
+        .count()
+}
+
+/// `#RRGGBB` halfway to white, as OLD is drawn in an overlay.
+fn lighter(hex: &str) -> String {
+    let Some(digits) = hex.strip_prefix('#').filter(|d| d.len() == 6) else {
+        return String::new();
+    };
+    let mut out = "#".to_string();
+    for i in [0, 2, 4] {
+        let Ok(v) = u16::from_str_radix(&digits[i..i + 2], 16) else {
+            return String::new();
+        };
+        out += &format!("{:02X}", (v + 255) / 2);
+    }
+    out
+}
+
+/// The texts of an SVG that are numbers: its tick labels, in order.
+fn tick_labels(svg: &str) -> Vec<String> {
+    let doc = roxmltree::Document::parse(svg).unwrap();
+    doc.descendants()
+        .filter(|n| n.is_text())
+        .filter_map(|n| n.text())
+        .map(str::trim)
+        .filter(|t| t.replace('−', "-").parse::<f64>().is_ok())
+        .map(str::to_string)
+        .collect()
+}
+
 /// The mean of the numbers of an array (nulls, failed speeds, skipped).
 fn mean(v: &Value) -> f64 {
     let xs: Vec<f64> = v
@@ -68,7 +103,7 @@ fn an_archive_against_itself_has_no_differences() {
     assert_eq!(text.lines().count(), 4, "{text}");
     let html = std::fs::read_to_string(page.join("index.html")).unwrap();
     assert!(html.contains("No differences"), "the page says so");
-    let figures = std::fs::read_dir(a.join("figures")).unwrap().count();
+    let figures = svg_count(&a.join("figures"));
     assert!(html.contains(&format!("All {figures} figures both archives have agree")));
     let md = std::fs::read_to_string(page.join("report.md")).unwrap();
     assert!(md.contains("No differences"));
@@ -181,33 +216,47 @@ fn a_damping_change_shows_in_the_rms_case_by_case() {
     }
     assert!(checked >= 9, "{checked} sweeps checked");
 
-    // Every overlay parses as SVG and holds both sides: OLD in grey, NEW in colour.
+    // Every overlay parses as SVG and holds both sides: NEW in its colours, OLD in a lighter
+    // shade of one of them, and OLD's grey legend sample. OLD (the committed archive) may
+    // predate style records; NEW's record then gives the axes, so that an overlay on fixed
+    // ranges has the very tick labels of NEW's own figure (a log axis stays log).
     let ids: Vec<String> = std::fs::read_dir(old.join("data"))
         .unwrap()
         .map(|e| e.unwrap().file_name().into_string().unwrap())
         .map(|n| n.trim_end_matches(".csv").to_string())
         .collect();
-    let figures = std::fs::read_dir(old.join("figures")).unwrap().count();
+    let figures = svg_count(&old.join("figures"));
     assert_eq!(ids.len(), figures);
+    let old_styled = old.join("figures").join(format!("{}.style.json", ids[0])).exists();
+    let mut same_axes = 0;
     for id in &ids {
         let svg = std::fs::read_to_string(page.join("figures").join(format!("{id}.svg")))
             .unwrap_or_else(|e| panic!("{id}: {e}"));
         let doc = roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("{id}: {e}"));
-        let strokes: Vec<&str> = doc
+        let colours: Vec<String> = doc
             .descendants()
             .flat_map(|n| [n.attribute("stroke"), n.attribute("fill")])
             .flatten()
+            .map(str::to_uppercase)
             .collect();
-        assert!(strokes.contains(&"#787878"), "{id}: no OLD series");
+        assert!(colours.iter().any(|c| c == "#787878"), "{id}: no OLD sample");
         assert!(
-            strokes.contains(&"#0072B2") || strokes.contains(&"#D55E00"),
-            "{id}: no NEW series"
+            colours.iter().any(|c| colours.contains(&lighter(c))),
+            "{id}: no OLD series in a lighter shade of a NEW colour"
         );
         assert!(svg.contains(">\nOLD\n<"), "{id}: OLD not in the legend");
         let csv = std::fs::read_to_string(page.join("data").join(format!("{id}.csv"))).unwrap();
         assert!(csv.lines().any(|l| l.starts_with("old,")), "{id}");
         assert!(csv.lines().any(|l| l.starts_with("new,")), "{id}");
+        let style = read_json(&new.join("figures").join(format!("{id}.style.json")));
+        if !old_styled && !style["x"]["range"].is_null() && !style["y"]["range"].is_null() {
+            let original =
+                std::fs::read_to_string(new.join("figures").join(format!("{id}.svg"))).unwrap();
+            assert_eq!(tick_labels(&svg), tick_labels(&original), "{id}");
+            same_axes += 1;
+        }
     }
+    assert!(old_styled || same_axes >= 3, "{same_axes} overlays on fixed ranges");
     assert!(html.contains(&format!(
         "of the {figures} figures both archives have differ"
     )));
