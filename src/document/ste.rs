@@ -7,7 +7,7 @@ use crate::report::{Axis, Dash, Figure, LegendPosition, PALETTE, Section, Series
 
 use super::doc::{Doc, GREY, and_list, mean_rms, opt, sig};
 use super::fourier::{TABLE_HARMONICS, fourier_curve, harmonic_mean};
-use super::plots::{styled_line, styled_markers};
+use super::plots::{fills_apart_in_grey, styled_line, styled_markers};
 
 /// The computed positions (deg) against `values`.
 fn samples(ste: &SteResult, values: &[f64]) -> Vec<(f64, f64)> {
@@ -297,7 +297,8 @@ fn harmonics_figure(doc: &Doc, id: &str, load: &str, cases: &[(&str, &SteResult)
     )
     .caption(format!(
         "Amplitudes of the mesh-stiffness harmonics (eq. 8) relative to the mean k₀, per case at \
-         {}; k_j/k₀ is the k̄_j of eq. (11).",
+         {}; k_j/k₀ is the k̄_j of eq. (11). Cases of about one grey in print have bars of \
+         different fills (filled, hatched, hollow).",
         doc.load_label(load)
     ));
     for (name, ste) in cases {
@@ -320,6 +321,7 @@ fn harmonics_figure(doc: &Doc, id: &str, load: &str, cases: &[(&str, &SteResult)
                 .dash(st.dash),
         );
     }
+    fills_apart_in_grey(&mut f.series);
     f
 }
 

@@ -20,6 +20,12 @@ impl Rgb {
         let mix = |v: u8| ((u16::from(v) + 255) / 2) as u8;
         Rgb(mix(self.0), mix(self.1), mix(self.2))
     }
+
+    /// The grey it prints as, 0 (black) to 255 (white): the Rec. 709 luma of the sRGB values,
+    /// the weights of a CSS `grayscale()` filter.
+    pub fn luma(self) -> f64 {
+        0.2126 * f64::from(self.0) + 0.7152 * f64::from(self.1) + 0.0722 * f64::from(self.2)
+    }
 }
 
 /// The default series colours, in order: the colour-blind-safe palette of Okabe & Ito (2008),
@@ -45,7 +51,8 @@ pub enum SeriesKind {
     /// A polyline with a marker at each point.
     LineMarkers,
     /// Vertical bars from zero (from the axis bottom on a log axis). Bar series of one figure
-    /// are grouped side by side at equal x.
+    /// are grouped side by side at equal x. The series' dash is their fill: filled (solid),
+    /// hollow (dashed) or hatched (dotted).
     Bars,
     /// Vertical stems from zero with a marker on top: a line spectrum.
     Stems,

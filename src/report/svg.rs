@@ -831,14 +831,68 @@ impl<C, DB: DrawingBackend> Drawable<DB> for Glyph<C> {
                     backend.draw_line((x + 11, y + 6), (x + 11, y - 2), &c.stroke_width(1))?;
                     draw_marker(backend, (x + 11, y - 2), marker, c)
                 }
-                // Bars of a non-solid series are hollow (see `draw_series`).
-                SeriesKind::Bars if dash != Dash::Solid => {
+                // Bars: filled, hollow (dashed) or hatched (dotted); see `draw_series`.
+                SeriesKind::Bars if dash == Dash::Dotted => {
+                    hatched_rect(backend, (x + 4, y - 6), (x + 18, y + 6), c)
+                }
+                SeriesKind::Bars if dash == Dash::Dashed => {
                     backend.draw_rect((x + 4, y - 6), (x + 18, y + 6), &c.stroke_width(2), false)
                 }
                 SeriesKind::Bars => {
                     backend.draw_rect((x + 4, y - 6), (x + 18, y + 6), &c.filled(), true)
                 }
             },
+        }
+    }
+}
+
+/// Spacing of the hatching of a hatched bar, in pixels along x.
+const HATCH_PX: i32 = 5;
+
+/// A bar outlined and hatched with thin "/" lines, between two corners in pixels.
+fn hatched_rect<DB: DrawingBackend>(
+    backend: &mut DB,
+    a: (i32, i32),
+    b: (i32, i32),
+    c: RGBColor,
+) -> Result<(), plotters_backend::DrawingErrorKind<DB::ErrorType>> {
+    let (x0, x1) = (a.0.min(b.0), a.0.max(b.0));
+    let (y0, y1) = (a.1.min(b.1), a.1.max(b.1));
+    // The lines x + y = k that cross the box, each drawn between the box's edges.
+    let thin = c.stroke_width(1);
+    let mut k = x0 + y0 + HATCH_PX;
+    while k < x1 + y1 {
+        let (xa, xb) = (x0.max(k - y1), x1.min(k - y0));
+        backend.draw_line((xa, k - xa), (xb, k - xb), &thin)?;
+        k += HATCH_PX;
+    }
+    backend.draw_rect((x0, y0), (x1, y1), &c.stroke_width(2), false)
+}
+
+/// A hatched bar between two corners in plot coordinates (a dotted bar series).
+struct HatchedBar {
+    corners: [(f64, f64); 2],
+    color: RGBColor,
+}
+
+impl<'a> plotters::element::PointCollection<'a, (f64, f64)> for &'a HatchedBar {
+    type Point = &'a (f64, f64);
+    type IntoIter = std::slice::Iter<'a, (f64, f64)>;
+    fn point_iter(self) -> Self::IntoIter {
+        self.corners.iter()
+    }
+}
+
+impl<DB: DrawingBackend> Drawable<DB> for HatchedBar {
+    fn draw<I: Iterator<Item = (i32, i32)>>(
+        &self,
+        mut pos: I,
+        backend: &mut DB,
+        _: (u32, u32),
+    ) -> Result<(), plotters_backend::DrawingErrorKind<DB::ErrorType>> {
+        match (pos.next(), pos.next()) {
+            (Some(a), Some(b)) => hatched_rect(backend, a, b, self.color),
+            _ => Ok(()),
         }
     }
 }
@@ -1310,14 +1364,19 @@ fn draw_series(
                 let (lo, hi) = (lo.max(clip.y0), hi.min(clip.y1));
                 (l < r && lo <= hi).then_some([(l, lo), (r, hi)])
             });
-            // A non-solid series' bars are outlines: in a bar chart, where no line shows the
-            // dash, that keeps two series of one colour apart (and in grayscale).
-            let style = if s.dash == Dash::Solid {
-                c.filled()
-            } else {
-                c.stroke_width(2)
+            // In a bar chart, where no line shows the dash, the dash is the fill: solid bars
+            // are filled, dashed ones outlines, dotted ones hatched. Three patterns keep apart
+            // series of one colour, or of one grey in print.
+            match s.dash {
+                Dash::Solid => chart.draw_series(rects.map(|r| Rectangle::new(r, c.filled())))?,
+                Dash::Dashed => {
+                    chart.draw_series(rects.map(|r| Rectangle::new(r, c.stroke_width(2))))?
+                }
+                Dash::Dotted => chart.draw_series(rects.map(|corners| HatchedBar {
+                    corners,
+                    color: c,
+                }))?,
             };
-            chart.draw_series(rects.map(|r| Rectangle::new(r, style)))?;
         }
         SeriesKind::Stems => {
             let stems = pts
@@ -1524,6 +1583,26 @@ mod tests {
         let uy = (l.y.high - l.y.low) / h;
         assert!((ux / uy - 1.0).abs() < 1e-9, "{ux} vs {uy}");
         assert!(l.x.low < 0.0 && l.x.high > 4.0 && l.y.low < 0.0 && l.y.high > 1.0);
+    }
+
+    #[test]
+    fn bars_are_filled_hollow_or_hatched_by_their_dash() {
+        let chart = |dash: Dash| {
+            Figure::new("b", "B", Axis::new("j", ""), Axis::new("k", ""))
+                .with_series(Series::bars("a", vec![(1.0, 1.0), (2.0, 0.5)]).dash(dash))
+                .to_svg()
+                .unwrap()
+        };
+        let (filled, hollow, hatched) = (
+            chart(Dash::Solid),
+            chart(Dash::Dashed),
+            chart(Dash::Dotted),
+        );
+        let lines = |svg: &str| svg.matches("<line").count();
+        // Hatching: a dozen or more thin lines per bar, in the plot and in the legend sample.
+        assert!(lines(&hatched) >= lines(&hollow) + 30, "{}", lines(&hatched));
+        assert_eq!(lines(&filled), lines(&hollow));
+        assert!(filled.matches("fill=\"#0072B2\"").count() > hollow.matches("fill=\"#0072B2\"").count());
     }
 
     #[test]
