@@ -41,7 +41,13 @@ fn copy_tree(from: &Path, to: &Path) {
 fn svg_count(dir: &Path) -> usize {
     std::fs::read_dir(dir)
         .unwrap()
-        .filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "svg"))
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .path()
+                .extension()
+                .is_some_and(|x| x == "svg")
+        })
         .count()
 }
 
@@ -227,7 +233,10 @@ fn a_damping_change_shows_in_the_rms_case_by_case() {
         .collect();
     let figures = svg_count(&old.join("figures"));
     assert_eq!(ids.len(), figures);
-    let old_styled = old.join("figures").join(format!("{}.style.json", ids[0])).exists();
+    let old_styled = old
+        .join("figures")
+        .join(format!("{}.style.json", ids[0]))
+        .exists();
     let mut same_axes = 0;
     for id in &ids {
         let svg = std::fs::read_to_string(page.join("figures").join(format!("{id}.svg")))
@@ -239,7 +248,10 @@ fn a_damping_change_shows_in_the_rms_case_by_case() {
             .flatten()
             .map(str::to_uppercase)
             .collect();
-        assert!(colours.iter().any(|c| c == "#787878"), "{id}: no OLD sample");
+        assert!(
+            colours.iter().any(|c| c == "#787878"),
+            "{id}: no OLD sample"
+        );
         assert!(
             colours.iter().any(|c| colours.contains(&lighter(c))),
             "{id}: no OLD series in a lighter shade of a NEW colour"
@@ -256,7 +268,10 @@ fn a_damping_change_shows_in_the_rms_case_by_case() {
             same_axes += 1;
         }
     }
-    assert!(old_styled || same_axes >= 3, "{same_axes} overlays on fixed ranges");
+    assert!(
+        old_styled || same_axes >= 3,
+        "{same_axes} overlays on fixed ranges"
+    );
     assert!(html.contains(&format!(
         "of the {figures} figures both archives have differ"
     )));

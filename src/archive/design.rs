@@ -13,18 +13,16 @@ use std::path::Path;
 use serde::Deserialize;
 use serde::de::IgnoredAny;
 
-use crate::error::{Error, Result};
+use super::member::{recorded, results, usage};
+use crate::error::Result;
 use crate::gear::Relief;
-use crate::report::inside;
-use crate::report::{Manifest, RESULTS_SCHEMA};
 use crate::results::Modifications;
-use crate::study::{MAX_ARCHIVE_MEMBER_BYTES, Study, load_with_source, load_within};
+use crate::study::{Study, load_with_source, load_within};
 
 /// What `results.json` must hold for a design: each case's relief, and whether an optimization
 /// produced it.
 #[derive(Deserialize)]
 struct Stored {
-    schema: u32,
     cases: BTreeMap<String, StoredCase>,
 }
 
@@ -48,15 +46,6 @@ pub struct ArchivedDesign {
     pub leads: [crate::gear::LeadModification; 2],
 }
 
-fn usage(path: &Path, message: impl std::fmt::Display) -> Error {
-    Error::Usage(format!("{}: {message}", path.display()))
-}
-
-fn read(path: &Path) -> Result<Vec<u8>> {
-    crate::study::read_regular(path, MAX_ARCHIVE_MEMBER_BYTES)
-        .map_err(|e| usage(path, format!("cannot read: {e}")))
-}
-
 /// The design of the optimized case `case` in `archive`. With `study`, that study must be the
 /// archive's (the same resolved study), so that the design is analysed on the gears it was
 /// found for.
@@ -68,21 +57,7 @@ pub fn archived_design(archive: &Path, case: &str, study: Option<&Path>) -> Resu
              manifest.json, results.json and study/)",
         ));
     }
-    let manifest_file = archive.join("manifest.json");
-    let manifest: Manifest =
-        serde_json::from_slice(&read(&manifest_file)?).map_err(|e| usage(&manifest_file, e))?;
-    let archived = manifest.study_archived.ok_or_else(|| {
-        usage(
-            &manifest_file,
-            "the archive holds no study (it predates archived studies)",
-        )
-    })?;
-    let resolved = inside(
-        archive,
-        Path::new(&archived.resolved),
-        &manifest_file,
-        "study_archived.resolved",
-    )?;
+    let resolved = recorded(archive)?.resolved;
     let (archived_study, source) = load_within(&resolved, Some(archive))?;
     if let Some(path) = study {
         let (_, given) = load_with_source(path)?;
@@ -114,18 +89,7 @@ pub fn archived_design(archive: &Path, case: &str, study: Option<&Path>) -> Resu
             ));
         }
     }
-    let results_file = archive.join("results.json");
-    let stored: Stored =
-        serde_json::from_slice(&read(&results_file)?).map_err(|e| usage(&results_file, e))?;
-    if stored.schema != RESULTS_SCHEMA {
-        return Err(usage(
-            &results_file,
-            format!(
-                "results of schema {}, this spurlab reads schema {RESULTS_SCHEMA}",
-                stored.schema
-            ),
-        ));
-    }
+    let (results_file, stored): (_, Stored) = results(archive)?;
     let Some(result) = stored.cases.get(case) else {
         let names: Vec<&str> = stored.cases.keys().map(String::as_str).collect();
         return Err(usage(
@@ -145,14 +109,9 @@ pub fn archived_design(archive: &Path, case: &str, study: Option<&Path>) -> Resu
             ),
         ));
     }
-    let pair = &archived_study.pair;
-    let relief = [
-        result.modifications.pinion.relief(pair, 0),
-        result.modifications.gear.relief(pair, 1),
-    ];
     Ok(ArchivedDesign {
+        relief: result.modifications.reliefs(&archived_study.pair),
         study: archived_study,
-        relief,
         leads: crate::results::LeadTable::leads(result.lead.as_ref()),
     })
 }

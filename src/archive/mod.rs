@@ -16,6 +16,7 @@
 //! `run` writes, byte for byte in `results.json`, through the same `write_archive`.
 
 mod design;
+mod member;
 mod merge;
 mod redocument;
 mod reproduce;

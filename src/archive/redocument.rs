@@ -15,35 +15,23 @@ use std::path::Path;
 
 use serde::Deserialize;
 
+use super::member::{Recorded, read, recorded, results, usage};
+use super::write;
 use crate::error::{Error, Result};
 use crate::gear::PairSummary;
-use crate::report::{Manifest, OutputFile, RESULTS_SCHEMA, Templates};
+use crate::report::{Manifest, OutputFile, Templates, inside};
 use crate::results::{CaseBenchmark, CaseResult, CaseRun, RunData};
-use crate::study::{MAX_ARCHIVE_MEMBER_BYTES, load_within, read_regular};
-
-use super::write;
-use crate::report::inside;
+use crate::study::load_within;
 
 /// The part of `results.json` that the report reads.
 #[derive(Deserialize)]
 struct Stored {
-    schema: u32,
     study: String,
     title: String,
     seed: u64,
     cases: BTreeMap<String, CaseResult>,
     #[serde(default)]
     benchmark: BTreeMap<String, CaseBenchmark>,
-}
-
-fn usage(path: &Path, message: impl std::fmt::Display) -> Error {
-    Error::Usage(format!("{}: {message}", path.display()))
-}
-
-/// An archive member: a regular file of bounded size (archives are input from others).
-fn read(path: &Path) -> Result<Vec<u8>> {
-    read_regular(path, MAX_ARCHIVE_MEMBER_BYTES)
-        .map_err(|e| usage(path, format!("cannot read: {e}")))
 }
 
 /// An archive read back: what the report is made of.
@@ -56,34 +44,12 @@ struct Loaded {
 }
 
 fn load(archive: &Path) -> Result<Loaded> {
-    let manifest_file = archive.join("manifest.json");
-    let manifest_bytes = read(&manifest_file)?;
-    let manifest: Manifest =
-        serde_json::from_slice(&manifest_bytes).map_err(|e| usage(&manifest_file, e))?;
-    let archived = manifest.study_archived.clone().ok_or_else(|| {
-        usage(
-            &manifest_file,
-            "the archive holds no study (it predates archived studies)",
-        )
-    })?;
-    let results_file = archive.join("results.json");
-    let stored: Stored =
-        serde_json::from_slice(&read(&results_file)?).map_err(|e| usage(&results_file, e))?;
-    if stored.schema != RESULTS_SCHEMA {
-        return Err(usage(
-            &results_file,
-            format!(
-                "results of schema {}, this spurlab reads schema {RESULTS_SCHEMA}",
-                stored.schema
-            ),
-        ));
-    }
-    let resolved = inside(
-        archive,
-        Path::new(&archived.resolved),
-        &manifest_file,
-        "study_archived.resolved",
-    )?;
+    let Recorded {
+        manifest,
+        archived,
+        resolved,
+    } = recorded(archive)?;
+    let (_, stored): (_, Stored) = results(archive)?;
     let (mut study, _) = load_within(&resolved, Some(archive))?;
     // A template folder outside the archive is not used: the built-in templates are.
     if study
@@ -104,10 +70,7 @@ fn load(archive: &Path) -> Result<Loaded> {
             .filter_map(|c| cases.remove_entry(&c.name))
             .map(|(name, result)| CaseRun {
                 leads: crate::results::LeadTable::leads(result.lead.as_ref()),
-                relief: [
-                    result.modifications.pinion.relief(&study.pair, 0),
-                    result.modifications.gear.relief(&study.pair, 1),
-                ],
+                relief: result.modifications.reliefs(&study.pair),
                 name,
                 result,
             })

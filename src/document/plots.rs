@@ -160,12 +160,23 @@ mod tests {
         let fills: Vec<Dash> = s.iter().map(|s| s.dash).collect();
         assert_eq!(
             fills,
-            [Dash::Solid, Dash::Dotted, Dash::Dashed, Dash::Solid, Dash::Dashed]
+            [
+                Dash::Solid,
+                Dash::Dotted,
+                Dash::Dashed,
+                Dash::Solid,
+                Dash::Dashed
+            ]
         );
         // A fourth of the same grey takes the fill whose holder is furthest in grey.
         let mut s = bars(&[Rgb(100, 100, 100), Rgb(110, 110, 110), Rgb(120, 120, 120)]);
         s.push(Series::bars("", vec![]).color(Rgb(95, 95, 95)));
         fills_apart_in_grey(&mut s);
-        assert_eq!(s[3].dash, Dash::Dashed, "{:?}", s.iter().map(|s| s.dash).collect::<Vec<_>>());
+        assert_eq!(
+            s[3].dash,
+            Dash::Dashed,
+            "{:?}",
+            s.iter().map(|s| s.dash).collect::<Vec<_>>()
+        );
     }
 }

@@ -57,7 +57,6 @@ pub use figure::{
     PALETTE, Rgb, Scale, Series, SeriesKind,
 };
 pub use inside::inside;
-pub use style::{BandStyle, FigureStyle, Look, SeriesStyle};
 pub use manifest::{
     ArchivedStudy, FromScratch, MANIFEST_SCHEMA, Manifest, blake3_hex, canonical_hash,
     cargo_lock_blake3, git_revision, rustc_version,
@@ -68,6 +67,7 @@ pub use render::{
     OutputFile, OutputSpec, RenderError, RenderedReport, ReportError, Templates, build_view,
     render_report, write_report,
 };
+pub use style::{BandStyle, FigureStyle, Look, SeriesStyle};
 
 #[cfg(test)]
 mod tests;

@@ -189,7 +189,10 @@ mod tests {
         assert_eq!(st.series[3].look.dash, Dash::Dotted);
         assert_eq!(st.bands[0].color, PALETTE[0]);
         let json = serde_json::to_string(&st).unwrap();
-        assert!(!json.contains("3.0") && json.contains("\"scale\":\"log\""), "{json}");
+        assert!(
+            !json.contains("3.0") && json.contains("\"scale\":\"log\""),
+            "{json}"
+        );
         assert_eq!(serde_json::from_str::<FigureStyle>(&json).unwrap(), st);
     }
 }

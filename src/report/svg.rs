@@ -17,8 +17,7 @@
 //! are clipped here against a fixed axis range.
 
 use super::figure::{
-    Aspect, Band, Dash, Figure, FigureError, LegendPosition, Marker, Rgb, Scale,
-    Series, SeriesKind,
+    Aspect, Band, Dash, Figure, FigureError, LegendPosition, Marker, Rgb, Scale, Series, SeriesKind,
 };
 use plotters::coord::Shift;
 use plotters::element::Drawable;
@@ -1372,10 +1371,9 @@ fn draw_series(
                 Dash::Dashed => {
                     chart.draw_series(rects.map(|r| Rectangle::new(r, c.stroke_width(2))))?
                 }
-                Dash::Dotted => chart.draw_series(rects.map(|corners| HatchedBar {
-                    corners,
-                    color: c,
-                }))?,
+                Dash::Dotted => {
+                    chart.draw_series(rects.map(|corners| HatchedBar { corners, color: c }))?
+                }
             };
         }
         SeriesKind::Stems => {
@@ -1593,16 +1591,19 @@ mod tests {
                 .to_svg()
                 .unwrap()
         };
-        let (filled, hollow, hatched) = (
-            chart(Dash::Solid),
-            chart(Dash::Dashed),
-            chart(Dash::Dotted),
-        );
+        let (filled, hollow, hatched) =
+            (chart(Dash::Solid), chart(Dash::Dashed), chart(Dash::Dotted));
         let lines = |svg: &str| svg.matches("<line").count();
         // Hatching: a dozen or more thin lines per bar, in the plot and in the legend sample.
-        assert!(lines(&hatched) >= lines(&hollow) + 30, "{}", lines(&hatched));
+        assert!(
+            lines(&hatched) >= lines(&hollow) + 30,
+            "{}",
+            lines(&hatched)
+        );
         assert_eq!(lines(&filled), lines(&hollow));
-        assert!(filled.matches("fill=\"#0072B2\"").count() > hollow.matches("fill=\"#0072B2\"").count());
+        assert!(
+            filled.matches("fill=\"#0072B2\"").count() > hollow.matches("fill=\"#0072B2\"").count()
+        );
     }
 
     #[test]

@@ -105,6 +105,13 @@ pub struct Modifications {
     pub gear: ReliefTable4,
 }
 
+impl Modifications {
+    /// Pinion's and gear's relief on `pair` ([`ReliefTable4::relief`]).
+    pub fn reliefs(&self, pair: &crate::gear::Pair) -> [Relief; 2] {
+        [self.pinion.relief(pair, 0), self.gear.relief(pair, 1)]
+    }
+}
+
 impl From<&[Relief; 2]> for Modifications {
     fn from(r: &[Relief; 2]) -> Self {
         Self {

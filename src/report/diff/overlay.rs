@@ -542,7 +542,11 @@ fn on_scales(f: &CsvFigure, log_x: bool, log_y: bool) -> CsvFigure {
     let mut f = f.clone();
     for s in &mut f.series {
         for p in &mut s.points {
-            *p = [t(log_x, p[0]), t(log_y, p[1]), t(log_y && s.kind == CsvKind::Band, p[2])];
+            *p = [
+                t(log_x, p[0]),
+                t(log_y, p[1]),
+                t(log_y && s.kind == CsvKind::Band, p[2]),
+            ];
         }
     }
     f
@@ -592,11 +596,14 @@ pub fn overlay(id: &str, title: &str, old: &CsvFigure, new: &CsvFigure) -> Overl
         measured_log(&fig.x, old, new, 0),
         measured_log(&fig.y, old, new, 1),
     );
-    let (old_m, new_m) = (
-        on_scales(old, log_x, log_y),
-        on_scales(new, log_x, log_y),
-    );
-    let all = || old_m.series.iter().chain(&new_m.series).flat_map(|s| &s.points);
+    let (old_m, new_m) = (on_scales(old, log_x, log_y), on_scales(new, log_x, log_y));
+    let all = || {
+        old_m
+            .series
+            .iter()
+            .chain(&new_m.series)
+            .flat_map(|s| &s.points)
+    };
     let sx = drawn_span(&fig.x, log_x, span(all().map(|p| p[0])));
     let sy = {
         let (lo, hi) = y_range(&old_m, &new_m);
@@ -680,9 +687,10 @@ pub fn overlay(id: &str, title: &str, old: &CsvFigure, new: &CsvFigure) -> Overl
         only_old.push(label(s));
         let drawn = s.look.map_or(OLD_GREY, |l| l.color);
         match s.kind {
-            CsvKind::Band => fig
-                .series
-                .extend(band_edges(&old.series[i], name, drawn, Dash::Dotted)),
+            CsvKind::Band => {
+                fig.series
+                    .extend(band_edges(&old.series[i], name, drawn, Dash::Dotted))
+            }
             CsvKind::Series(kind) => fig
                 .series
                 .push(old_style(series(s, kind, name), drawn, s.look).dash(Dash::Dotted)),
@@ -737,11 +745,8 @@ fn fitted_figure(id: &str, title: &str, old: &CsvFigure, new: &CsvFigure) -> Fig
 /// A band of OLD drawn as its two edges in OLD's look of `color` (the first edge named).
 fn band_edges(band: &CsvSeries, name: String, color: Rgb, dash: Dash) -> [Series; 2] {
     let edge = |c: usize| band.points.iter().map(|p| (p[0], p[c])).collect();
-    [
-        Series::line(name, edge(1)),
-        Series::line("", edge(2)),
-    ]
-    .map(|s| s.color(color.lighter()).dash(dash).width(1))
+    [Series::line(name, edge(1)), Series::line("", edge(2))]
+        .map(|s| s.color(color.lighter()).dash(dash).width(1))
 }
 
 /// The stroke OLD takes over NEW's `dash`: one that differs from it (bars: hollow over
@@ -950,14 +955,28 @@ mod tests {
         );
         assert_eq!(s[3].marker, Some(Marker::Cross));
         // The branch doubled: log10(2) of the 4 decades drawn.
-        assert!((o.change - 2f64.log10() / 4.0).abs() < 1e-12, "{}", o.change);
+        assert!(
+            (o.change - 2f64.log10() / 4.0).abs() < 1e-12,
+            "{}",
+            o.change
+        );
         // OLD's record alone (NEW written before style records) gives the axes too; a fixed
         // range of both records covers both.
         let mut wider = response(1.0, &folds);
         wider.y = wider.y.range(1e-4, 1.0);
-        let o = overlay("frf", "FRF", &read_back(&wider, true), &read_back(&new, true));
+        let o = overlay(
+            "frf",
+            "FRF",
+            &read_back(&wider, true),
+            &read_back(&new, true),
+        );
         assert_eq!(o.figure.y.range, Some((1e-4, 10.0)));
-        let o = overlay("frf", "FRF", &read_back(&old, true), &read_back(&new, false));
+        let o = overlay(
+            "frf",
+            "FRF",
+            &read_back(&old, true),
+            &read_back(&new, false),
+        );
         assert!(o.styled && o.figure.y.scale == Scale::Log);
         assert!(o.figure.to_svg().is_ok());
     }
@@ -990,7 +1009,12 @@ mod tests {
         assert!((o.change - 0.15).abs() < 1e-12, "{}", o.change);
         assert_eq!(o.changed_series.as_deref(), Some("fold"));
         let moved = response(1.0, &[(2000.0, 0.03), (7010.0, 0.08)]);
-        let o = overlay("frf", "FRF", &read_back(&old, true), &read_back(&moved, true));
+        let o = overlay(
+            "frf",
+            "FRF",
+            &read_back(&old, true),
+            &read_back(&moved, true),
+        );
         assert!((o.change - 0.001).abs() < 1e-12, "{}", o.change);
     }
 }
