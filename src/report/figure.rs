@@ -13,6 +13,21 @@ use std::fmt::Write as _;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Rgb(pub u8, pub u8, pub u8);
 
+impl Rgb {
+    /// The colour halfway to white: a lighter shade of the same hue (a published optimum's
+    /// bars beside its case's, OLD beside NEW in a diff).
+    pub fn lighter(self) -> Rgb {
+        let mix = |v: u8| ((u16::from(v) + 255) / 2) as u8;
+        Rgb(mix(self.0), mix(self.1), mix(self.2))
+    }
+
+    /// The grey it prints as, 0 (black) to 255 (white): the Rec. 709 luma of the sRGB values,
+    /// the weights of a CSS `grayscale()` filter.
+    pub fn luma(self) -> f64 {
+        0.2126 * f64::from(self.0) + 0.7152 * f64::from(self.1) + 0.0722 * f64::from(self.2)
+    }
+}
+
 /// The default series colours, in order: the colour-blind-safe palette of Okabe & Ito (2008),
 /// without its yellow (too faint on white). Series without an explicit colour take the next.
 pub const PALETTE: [Rgb; 7] = [
@@ -36,7 +51,8 @@ pub enum SeriesKind {
     /// A polyline with a marker at each point.
     LineMarkers,
     /// Vertical bars from zero (from the axis bottom on a log axis). Bar series of one figure
-    /// are grouped side by side at equal x.
+    /// are grouped side by side at equal x. The series' dash is their fill: filled (solid),
+    /// hollow (dashed) or hatched (dotted).
     Bars,
     /// Vertical stems from zero with a marker on top: a line spectrum.
     Stems,

@@ -7,6 +7,7 @@
 //! DIR/index.html        one self-contained file: CSS and every figure's SVG inline, no network
 //! DIR/report.md         the same in Markdown, figures linked as figures/<id>.svg
 //! DIR/figures/<id>.svg  each figure (plotters' SVG backend, sans-serif text, no fonts needed)
+//! DIR/figures/<id>.style.json  how each figure is drawn, without its data ([`FigureStyle`])
 //! DIR/data/<id>.csv     every plotted series of each figure
 //! DIR/results.json      (written by the caller) the numbers that `diff` compares
 //! DIR/manifest.json     [`Manifest`]: study hash, version, revision, compiler, seed, threads,
@@ -36,6 +37,7 @@ mod manifest;
 mod output;
 mod progress;
 mod render;
+mod style;
 mod svg;
 
 pub use context::{
@@ -65,6 +67,7 @@ pub use render::{
     OutputFile, OutputSpec, RenderError, RenderedReport, ReportError, Templates, build_view,
     render_report, write_report,
 };
+pub use style::{BandStyle, FigureStyle, Look, SeriesStyle};
 
 #[cfg(test)]
 mod tests;
