@@ -26,6 +26,7 @@
 mod appendix;
 pub mod benchmark;
 mod claims;
+mod constrained;
 mod doc;
 mod dynamics;
 mod fourier;

@@ -1,7 +1,8 @@
 //! Beyond the paper: what the relief does to the teeth. The dynamic factor K_v over speed of
 //! the unmodified case beside the optimum (from the sweeps, the worst stable orbit of the
 //! frequency response, and ISO 6336-1 method B), the mesh orders of the dynamic mesh force over
-//! speed, and the root and contact stress along the path of contact at every load. The numbers
+//! speed, the root and contact stress along the path of contact at every load, and the
+//! constrained optimum ([`super::constrained`]). The numbers
 //! are those of `dynamics::mesh_force`, `gear::iso_dynamic_factor` and `contact::stress`.
 
 use crate::dynamics::Sweep;
@@ -56,6 +57,7 @@ pub(super) fn section(doc: &Doc) -> Option<Section> {
         s = spectrum_part(doc, s, &nominal.name, &with_kv);
     }
     s = stress_part(doc, s, &cases.iter().map(|c| c.0).collect::<Vec<_>>());
+    s = super::constrained::part(doc, s);
     (!s.is_empty()).then_some(s)
 }
 
