@@ -66,15 +66,15 @@ fn summary(doc: &Doc, name: &str, o: &Optimization) -> String {
             percent(value, *f.1)
         ));
     }
-    if let Some(a) = doc.unmodified() {
-        if let Some(v) = a.result.objectives.get(&o.objective) {
-            against.push(format!(
-                "{} for the unmodified {} ({})",
-                with_unit(*v),
-                a.name,
-                percent(value, *v)
-            ));
-        }
+    if let Some(a) = doc.unmodified()
+        && let Some(v) = a.result.objectives.get(&o.objective)
+    {
+        against.push(format!(
+            "{} for the unmodified {} ({})",
+            with_unit(*v),
+            a.name,
+            percent(value, *v)
+        ));
     }
     let active: Vec<String> = o
         .constraints
