@@ -349,4 +349,14 @@ fn the_constrained_case_holds_the_root_stress_of_case_a_at_every_load() {
         d_stress <= unmodified,
         "D_stress {d_stress} against A {unmodified}"
     );
+    // The quick GA's first generation holds no feasible design: the report warns, naming the
+    // least-violating one, and no number is NaN.
+    let first = &optimization["first_generation_infeasible"];
+    assert!(first["violation"].as_f64().unwrap() > 0.0);
+    let report = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    assert!(
+        report.contains("first generation satisfied its constraints. The least violating"),
+        "no warning in the report"
+    );
+    assert!(!report.contains("NaN"));
 }
