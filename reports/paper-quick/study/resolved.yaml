@@ -310,6 +310,19 @@ optimizers:
     crossover: single_point
     mutation: per_string
     elitism: 1
+  ga_stress:
+    method: ga
+    n_pop: 50
+    n_iter: 60
+    p_c: 1.0
+    p_m: 0.4
+    c_mult: 1.5
+    bits: 10
+    coding: gray
+    selection: sus
+    crossover: single_point
+    mutation: per_string
+    elitism: 1
   ga_worst:
     method: ga
     n_pop: 4
@@ -331,6 +344,8 @@ tolerance:
   harmonics: 4
   samples: 6
   own_stiffness: false
+  f_hb_um: 0.0
+  f_ma_um: 0.0
 benchmark:
   cases:
   - B
@@ -458,6 +473,27 @@ cases:
     - p33
     misalignments_um: null
     sweep: true
+    continuation: false
+    frf: false
+    monte_carlo: false
+  D_stress:
+    title: Static optimization over three loads with the root stress of both gears held at case A's
+    modifications: null
+    optimize:
+      objective: ste_h7_loads
+      optimizer: ga_stress
+      compare: []
+      tip_only: false
+      lead: false
+      constraints:
+      - measure: root_stress_max
+        at_most: case A
+    loads:
+    - nominal
+    - p66
+    - p33
+    misalignments_um: null
+    sweep: false
     continuation: false
     frf: false
     monte_carlo: false

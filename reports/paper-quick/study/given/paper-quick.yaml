@@ -18,7 +18,11 @@ optimizers:
   ga_worst: {n_pop: 4, n_iter: 1}
   cmaes: {max_evaluations: 32}
   de: {max_evaluations: 32, population: 8}
+  # Not a reduction: D_stress keeps the paper's GA (about 2 s, STE only). The quick GA's 32 points
+  # find no design that holds the root stress at A's, which lies on the grid's zero relief.
+  ga_stress: {method: ga, n_pop: 50, n_iter: 60, p_c: 1.0, p_m: 0.4, c_mult: 1.5, mutation: per_string, bits: 10, coding: gray, selection: sus, crossover: single_point, elitism: 1}
 benchmark: {seeds: 3, budgets: [32, 16]}
 tolerance: {samples: 6}
 cases:
   E: {optimize: {compare: [cmaes]}}
+  D_stress: {optimize: {optimizer: ga_stress}}
