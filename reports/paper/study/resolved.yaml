@@ -331,6 +331,8 @@ tolerance:
   harmonics: 4
   samples: 200
   own_stiffness: false
+  f_hb_um: 0.0
+  f_ma_um: 0.0
 benchmark:
   cases:
   - B
@@ -458,6 +460,27 @@ cases:
     - p33
     misalignments_um: null
     sweep: true
+    continuation: false
+    frf: false
+    monte_carlo: false
+  D_stress:
+    title: Static optimization over three loads with the root stress of both gears held at case A's
+    modifications: null
+    optimize:
+      objective: ste_h7_loads
+      optimizer: ga
+      compare: []
+      tip_only: false
+      lead: false
+      constraints:
+      - measure: root_stress_max
+        at_most: case A
+    loads:
+    - nominal
+    - p66
+    - p33
+    misalignments_um: null
+    sweep: false
     continuation: false
     frf: false
     monte_carlo: false
