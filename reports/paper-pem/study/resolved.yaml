@@ -331,6 +331,8 @@ tolerance:
   harmonics: 4
   samples: 200
   own_stiffness: false
+  f_hb_um: 0.0
+  f_ma_um: 0.0
 benchmark:
   cases:
   - B

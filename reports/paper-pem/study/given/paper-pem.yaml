@@ -9,3 +9,6 @@ title: "Optimization methods for spur gear dynamics: cases A-F, teeth uncoupled 
 ste:
   compliance: potential_energy
   reference_compliance: finite_element
+
+cases:
+  D_stress: null                        # its constraint is on the FE root stress, which the potential-energy method does not give

@@ -211,6 +211,14 @@ cases:
     optimize: {objective: dte_worst_loads, optimizer: ga_worst}
     loads: [nominal, p66, p33]
     frf: true
+  D_stress:
+    title: "Static optimization over three loads with the root stress of both gears held at case A's"
+    optimize:                           # not in the paper: D's objective and budget under a root-stress constraint
+      objective: ste_h7_loads
+      optimizer: ga
+      constraints: [{measure: root_stress_max, at_most: case A}]   # at each load and for each gear, Deb's feasibility rules
+    loads: [nominal, p66, p33]
+    sweep: false                        # a static case, like D's optimization
   D_tip:
     title: "Static optimization over three loads, tip relief only (the paper's closing suggestion)"
     optimize: {objective: ste_h7_loads, optimizer: ga, compare: [cmaes], tip_only: true}
