@@ -64,6 +64,20 @@ fn flatten(v: &Value, key: &str, out: &mut Vec<(String, Value)>) {
     }
 }
 
+/// Whether `key` is `root` or lies below it.
+fn within(key: &str, root: &str) -> bool {
+    key.strip_prefix(root)
+        .is_some_and(|rest| rest.is_empty() || rest.starts_with(['.', '[']))
+}
+
+/// The shortest prefix of `key` (cut at a `.` or `[`) under which `other` has no key, when it
+/// is shorter than `key` itself: the root of a subtree that only one side has.
+fn lone_root<'k>(key: &'k str, other: &[(String, Value)]) -> Option<&'k str> {
+    key.match_indices(['.', '['])
+        .map(|(i, _)| &key[..i])
+        .find(|root| !other.iter().any(|(k, _)| within(k, root)))
+}
+
 fn show(v: &Value) -> String {
     match v {
         Value::String(s) => s.clone(),
@@ -94,15 +108,45 @@ pub fn study_changes(old: &Value, new: &Value) -> Vec<StudyChange> {
             .find(|(other, ox, oy)| other != k && x.is_some() && ox == y && oy == x)
             .map(|(other, _, _)| other.clone())
     };
-    let mut out: Vec<StudyChange> = differing
-        .iter()
-        .map(|(k, x, y)| StudyChange {
-            key: k.clone(),
-            old: x.as_ref().map(show),
-            new: y.as_ref().map(show),
-            swapped_with: swapped_with(k, x, y),
-        })
-        .collect();
+    let mut out: Vec<StudyChange> = Vec::new();
+    for (k, x, y) in &differing {
+        // A whole subtree on one side only (a case added or removed) is one change, so that
+        // a new case's many keys do not push the change that moved the numbers out of sight.
+        let root = match (x, y) {
+            (Some(_), None) => lone_root(k, &b),
+            (None, Some(_)) => lone_root(k, &a),
+            _ => None,
+        };
+        match root {
+            Some(root) => {
+                if out.iter().any(|c| c.key == root) {
+                    continue;
+                }
+                let n = differing
+                    .iter()
+                    .filter(|(other, _, _)| within(other, root))
+                    .count();
+                let whole = Some(format!("({n} key{})", if n == 1 { "" } else { "s" }));
+                let (old, new) = if x.is_some() {
+                    (whole, None)
+                } else {
+                    (None, whole)
+                };
+                out.push(StudyChange {
+                    key: root.to_string(),
+                    old,
+                    new,
+                    swapped_with: None,
+                });
+            }
+            None => out.push(StudyChange {
+                key: k.clone(),
+                old: x.as_ref().map(show),
+                new: y.as_ref().map(show),
+                swapped_with: swapped_with(k, x, y),
+            }),
+        }
+    }
     // Stable: within physics and within labels, key order.
     out.sort_by_key(|c| LABELS.contains(&c.key.as_str()));
     out
@@ -141,7 +185,11 @@ mod tests {
         let new = json!({
             "name": "paper-pem", "seed": 1,
             "ste": {"compliance": "potential_energy", "reference_compliance": "finite_element"},
-            "cases": [{"name": "A", "load": 1.5}, {"name": "B", "load": 2.0}, {"name": "C"}]
+            "cases": [
+                {"name": "A", "load": 1.5},
+                {"name": "B", "load": 2.0},
+                {"name": "C", "load": 3.0, "optimize": {"objective": "ste_h7", "bounds": [1, 2]}}
+            ]
         });
         let texts: Vec<String> = study_changes(&old, &new)
             .iter()
@@ -155,11 +203,20 @@ mod tests {
                  (swapped with ste.reference_compliance)",
                 "ste.reference_compliance: potential_energy → finite_element \
                  (swapped with ste.compliance)",
-                "cases[C].name: (absent) → C",
+                "cases[C]: (absent) → (5 keys)",
                 "name: paper → paper-pem",
             ]
         );
         assert!(study_changes(&old, &old).is_empty());
+        // Removed, it is one change too.
+        let back: Vec<String> = study_changes(&new, &old)
+            .iter()
+            .map(StudyChange::text)
+            .collect();
+        assert!(
+            back.contains(&"cases[C]: (5 keys) → (absent)".to_string()),
+            "{back:?}"
+        );
         assert_eq!(study_sentence(&[]), "the resolved studies are the same");
     }
 }
