@@ -106,14 +106,11 @@ pub fn from_raw(raw: &RawStudy) -> Result<Study> {
             ObjectiveKind::RootStressMax | ObjectiveKind::ContactStressMax
         )
     };
+    const FE_STRESS: &str = "the stresses come from the FE model's root-stress tables: needs \
+                             `ste.compliance: finite_element`";
     let fe_stress = raw.ste.compliance == crate::fe::ComplianceModel::FiniteElement;
     if let Some(o) = objectives.values().find(|o| stress(&o.kind)) {
-        check(
-            fe_stress,
-            format!("objectives.{}.kind", o.name),
-            "the stresses come from the FE model's root-stress tables: needs \
-             `ste.compliance: finite_element`",
-        )?;
+        check(fe_stress, format!("objectives.{}.kind", o.name), FE_STRESS)?;
     }
     for case in &cases {
         if let CaseProfile::Optimize { constraints, .. } = &case.profile
@@ -122,8 +119,7 @@ pub fn from_raw(raw: &RawStudy) -> Result<Study> {
             check(
                 fe_stress,
                 format!("cases.{}.optimize.constraints[{i}].measure", case.name),
-                "the stresses come from the FE model's root-stress tables: needs \
-                 `ste.compliance: finite_element`",
+                FE_STRESS,
             )?;
         }
     }
